@@ -5,5 +5,6 @@
 
 pub mod units;
 pub mod variables;
+pub mod writer;
 
 pub use variables::*;
