@@ -501,7 +501,7 @@ def run(
         result.message = (
             f"{e.unit} FMU failed in {e.call} at t = {e.t:.6g} s (step {k} of {n_steps}, h = {h:g} s); "
             f"FMU says: {'; '.join(e.fmu_messages) if e.fmu_messages else '(no message logged)'}. "
-            f"Rows up to t = {T[rec - 1] if rec else 0.0:.6g} s are kept."
+            + (f"Rows up to t = {T[rec - 1]:.6g} s are kept." if rec else "There are no rows (it failed before the first).")
         )
         if result.setup_time == 0.0:
             result.setup_time = _time.perf_counter() - t_setup
