@@ -30,6 +30,10 @@ Verdicts (yes/no), each with its criterion stated in the output:
 * ``near_bounds`` (claimed for case 2): every min margin is > 0 and < 1e-3 (MODEL.md 3: "margins
   of a few 1e-4").
 
+Every verdict is computed for every case; each carries ``claimed`` (whether the paper makes that
+claim for that case, :data:`PAPER_CLAIMS`), and the summary prints the unclaimed ones in
+parentheses.
+
 The 0.01 settle time is reported as a figure, not a verdict.
 """
 
@@ -70,10 +74,14 @@ CLAIM_CRITERION = {
                    f"<= {TAIL_GROWTH:g} x max over the rest"),
     "near_bounds": f"0 < min margin < {NEAR_BOUND:g} for every joint (MODEL.md 3: a few 1e-4)",
 }
-#: Which claims the paper makes for which case (Section 4.1: Figs. 3-6; 4.2: Figs. 7-9).
+#: Which claims the paper makes for which case. Section 4.1 (Figs. 3-6) claims bounds, convergence
+#: within 2 s, saturated voltages and bounded weights; Section 4.2 (Figs. 7-9: positions, errors,
+#: τ_d) claims bounds, tracking, and errors growing close to the bounds without crossing them --
+#: it says nothing of voltage saturation or of the weights. Every verdict is computed for every
+#: case; the ones not claimed for a case are reported as such, not hidden.
 PAPER_CLAIMS = {
     "case1": ["within_bounds", "convergence_2s", "saturation_at_start", "nn_bounded"],
-    "case2": ["within_bounds", "convergence_2s", "saturation_at_start", "nn_bounded", "near_bounds"],
+    "case2": ["within_bounds", "convergence_2s", "near_bounds"],
 }
 
 
@@ -175,8 +183,9 @@ def compute_claims(
         cut = t[0] + (1 - TAIL_FRACTION) * (t_end - t[0])
         head, tail = x[t < cut], x[t >= cut]
         if len(head) and len(tail):
-            weights[f"{w}_tail_max_over_head_max"] = float(np.max(tail) / np.max(head))
-            tail_ok &= bool(np.max(tail) <= TAIL_GROWTH * np.max(head))
+            hmax, tmax = float(np.max(head)), float(np.max(tail))
+            weights[f"{w}_tail_max_over_head_max"] = tmax / hmax if hmax > 0 else (1.0 if tmax == hmax else math.inf)
+            tail_ok &= bool(tmax <= TAIL_GROWTH * hmax)
 
     margins = [jd["min_margin"] for jd in joints]
     verdicts = {
@@ -199,8 +208,9 @@ def compute_claims(
                         "min margins " + ", ".join(f"{m:.3g}" for m in margins)),
     }
     chosen = claims if claims is not None else PAPER_CLAIMS.get(name, list(CLAIM_TEXT))
-    claim_list = [{"id": c, "claim": CLAIM_TEXT[c], "criterion": CLAIM_CRITERION[c],
-                   "holds": bool(verdicts[c][0]), "detail": verdicts[c][1]} for c in chosen]
+    claim_list = [{"id": c, "claim": CLAIM_TEXT[c], "criterion": CLAIM_CRITERION[c], "claimed": c in chosen,
+                   "holds": bool(verdicts[c][0]), "detail": verdicts[c][1]}
+                  for c in [*chosen, *(c for c in CLAIM_TEXT if c not in chosen)]]
     info = dict(run_info or {})
     info.setdefault("completed", completed)
     info.setdefault("t_end", t_end)
@@ -276,7 +286,9 @@ def case_markdown(cc: CaseClaims) -> str:
                   f"and ends at {w['W2_norm_final']:.4g}.", "",
               "| claim of the paper | holds | criterion | measured |", "| --- | --- | --- | --- |"]
     for c in cc.claims:
-        lines.append(f"| {c['claim']} | **{'yes' if c['holds'] else 'no'}** | {c['criterion']} | {c['detail']} |")
+        verdict = f"**{'yes' if c['holds'] else 'no'}**" if c["claimed"] else \
+            f"({'yes' if c['holds'] else 'no'}; not claimed for this case)"
+        lines.append(f"| {c['claim']} | {verdict} | {c['criterion']} | {c['detail']} |")
     return "\n".join(lines) + "\n"
 
 

@@ -322,19 +322,23 @@ def _set_parameters(unit: FmuUnit, c: int, items: list[tuple[ScalarVariable, Val
 
 
 class _Progress:
-    """A single updating line on stderr, at most every 0.5 s and at least at every 2 %."""
+    """A single updating line on stderr: at every 2 % of the steps, or after 1 s without one
+    (but not more often than every 0.1 s). Checked only every ``check_every`` steps."""
 
     def __init__(self, name: str, n_steps: int, enabled: bool) -> None:
         self.name, self.n, self.enabled = name, n_steps, enabled
         self.t0 = self.last = _time.perf_counter()
-        self.check_every = max(1, min(n_steps // 50, 2000))
+        self.last_frac = 0.0
+        self.check_every = max(1, min(n_steps // 200, 1000))
 
     def update(self, k: int, t: float) -> None:
-        now = _time.perf_counter()
-        if not self.enabled or now - self.last < 0.5:
+        if not self.enabled:
             return
-        self.last = now
+        now = _time.perf_counter()
         frac = k / self.n
+        if now - self.last < 0.1 or (frac - self.last_frac < 0.02 and now - self.last < 1.0):
+            return
+        self.last, self.last_frac = now, frac
         eta = (now - self.t0) * (1 - frac) / frac if frac > 0 else float("nan")
         sys.stderr.write(f"\r  {self.name}: t = {t:8.4f} s  {100 * frac:5.1f} %  ({now - self.t0:5.1f} s, ~{eta:4.0f} s left)   ")
         sys.stderr.flush()

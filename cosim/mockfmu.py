@@ -81,6 +81,10 @@ CONTROLLER_VARS: list[tuple] = [
 ]
 
 
+DESCRIPTIONS = {"adaptation_method": "Integration of the adaptive states over a step: 0 = exact solution with "
+                                     "held inputs (the trivial and model mocks ignore it), 1 = explicit Euler at t_k"}
+
+
 @dataclass
 class _Scalar:
     name: str
@@ -122,6 +126,8 @@ def model_description_xml(role: str) -> str:
         start = ""
         if s.start is not None:
             start = f' start="{str(s.start).lower() if s.type == "Boolean" else s.start}"'
+        if s.name in DESCRIPTIONS:
+            attrs += f" description={quoteattr(DESCRIPTIONS[s.name])}"
         lines.append(f"    <ScalarVariable {attrs}><{s.type}{start}/></ScalarVariable>")
     lines += ["  </ModelVariables>", "  <ModelStructure/>", "</fmiModelDescription>", ""]
     return "\n".join(lines)
@@ -269,27 +275,58 @@ def _defines(role: str) -> list[str]:
     return d
 
 
-def build_mock_fmus(out_dir: str | Path) -> tuple[Path, Path]:
+def _vr_header(role: str) -> str:
+    """vr.h for mock_model.c: VR_<base> = value reference of <base> (or <base>[1])."""
+    scalars = _expand(PLANT_VARS if role == "plant" else CONTROLLER_VARS)
+    lines, seen = [], set()
+    for s in scalars:
+        base = s.name.split("[")[0]
+        if base not in seen:
+            seen.add(base)
+            lines.append(f"#define VR_{base} {s.vr}")
+    return "\n".join(lines) + "\n"
+
+
+MODEL_SOURCE = Path(__file__).with_name("mock_model.c")
+
+
+def build_mock_fmus(out_dir: str | Path, flavour: str = "trivial") -> tuple[Path, Path]:
     """Compile both mock FMUs into ``out_dir``; returns (plant.fmu, controller.fmu).
 
+    ``flavour``: ``"trivial"`` (q' = U, U = -k1 q: exact closed-loop formulas for the tests) or
+    ``"model"`` (MODEL.md implemented in C, cosim/mock_model.c: the golden co-simulation's scheme,
+    RK4 plant with 1e-5 sub-steps and explicit-Euler adaptation at t_k).
     Needs gcc; fmi2Functions.h comes from fmpy's bundled c-code folder.
     """
     import fmpy
 
+    if flavour not in ("trivial", "model"):
+        raise ValueError(f"flavour must be 'trivial' or 'model', got {flavour!r}")
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cc = shutil.which("gcc") or shutil.which("cc")
     if cc is None:
         raise RuntimeError("no C compiler (gcc/cc) found: the mock FMUs cannot be built")
     include = Path(fmpy.__file__).parent / "c-code"
-    src = out_dir / "mock_fmu.c"
-    src.write_text(_C_SOURCE)
+    if flavour == "trivial":
+        src = out_dir / "mock_fmu.c"
+        src.write_text(_C_SOURCE)
+    else:
+        src = MODEL_SOURCE
     paths = []
     for role in ("plant", "controller"):
         ident = f"mock_{role}"
         so = out_dir / f"{ident}.so"
-        subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", str(so), str(src), f"-I{include}", *_defines(role), "-lm"],
-                       check=True, capture_output=True, text=True)
+        defines = _defines(role)
+        if flavour == "model":
+            hdr_dir = out_dir / f"include_{role}"
+            hdr_dir.mkdir(exist_ok=True)
+            (hdr_dir / "vr.h").write_text(_vr_header(role))
+            defines = [d for d in defines if not d.startswith("-DVR_")] + [f"-I{hdr_dir}"]
+        p = subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", str(so), str(src), f"-I{include}", *defines, "-lm"],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            raise RuntimeError(f"building the {flavour} mock {role} failed:\n{p.stderr}")
         fmu = out_dir / f"{ident}.fmu"
         with zipfile.ZipFile(fmu, "w") as zf:
             zf.writestr("modelDescription.xml", model_description_xml(role))

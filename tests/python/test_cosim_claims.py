@@ -73,8 +73,11 @@ def test_golden_weight_norms(golden_claims):
 
 
 def test_golden_verdicts(golden_claims):
-    verdicts = {c["id"]: c["holds"] for c in golden_claims.claims}
+    verdicts = {c["id"]: c["holds"] for c in golden_claims.claims if c["claimed"]}
     assert verdicts == {"within_bounds": True, "convergence_2s": True, "saturation_at_start": True, "nn_bounded": True}
+    # margins of ~0.19 are not "close to the bounds": computed, reported, not claimed for case 1
+    near = next(c for c in golden_claims.claims if c["id"] == "near_bounds")
+    assert not near["claimed"] and not near["holds"]
 
 
 def test_settle_time_definition():
@@ -108,7 +111,8 @@ def test_claims_files(tmp_path, golden_claims):
     assert "| time after which abs(e1) < 0.05 stays | 1.206 s | 0.819 s | 0.959 s |" in md
     data = json.loads((tmp_path / "claims.json").read_text())
     assert data["cases"]["case1"]["joints"][1]["settle_0.05"] == pytest.approx(0.819)
-    assert {c["id"] for c in data["cases"]["case1"]["claims"]} == set(cl.PAPER_CLAIMS["case1"])
+    assert {c["id"] for c in data["cases"]["case1"]["claims"] if c["claimed"]} == set(cl.PAPER_CLAIMS["case1"])
+    assert "(no; not claimed for this case)" in md
 
 
 # ---------------------------------------------------------------------------------------------

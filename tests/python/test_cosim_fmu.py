@@ -1,14 +1,18 @@
-"""The closed loop through the real FMUs (issue 4): case 1 against the golden co-simulation and
-the golden continuous run with golden/README.md's tolerances, case 2's claims, h = 1e-3 stopping
-with the controller's constraint message, and the Jacobi ordering.
+"""The closed loop (issue 4): case 1 against the golden co-simulation and the golden continuous
+run with golden/README.md's tolerances, case 2's claims, h = 1e-3 stopping with the
+controller's constraint message, and the Jacobi ordering.
 
-Each full run is made once per session (fixtures below) and shared by the tests; a case-1 run
-is 100 000 steps, case 2 250 000.
+Every test runs twice: on the Rust FMUs (``[rust]``; skipped/failed by conftest.py's rules while
+they are not built) and on ``[c-model]``, MODEL.md written in C behind the same interface
+(cosim/mock_model.c, built with gcc), which checks the master and these tests themselves
+independently of the Rust side. Each full run is made once per session and shared by the
+tests; a case-1 run is 100 000 steps, case 2 250 000.
 """
 
 from __future__ import annotations
 
 import re
+import shutil
 import sys
 from pathlib import Path
 
@@ -50,9 +54,15 @@ def adaptation_parameter(controller_fmu: Path) -> tuple[str, int] | None:
     return None
 
 
-@pytest.fixture(scope="session")
-def fmus(plant_fmu: Path, controller_fmu: Path) -> tuple[Path, Path]:
-    return plant_fmu, controller_fmu
+@pytest.fixture(scope="session", params=["rust", "c-model"])
+def fmus(request, tmp_path_factory) -> tuple[Path, Path]:
+    if request.param == "rust":
+        return request.getfixturevalue("plant_fmu"), request.getfixturevalue("controller_fmu")
+    if shutil.which("gcc") is None and shutil.which("cc") is None:
+        pytest.skip("no C compiler for the C model")
+    from cosim.mockfmu import build_mock_fmus
+
+    return build_mock_fmus(tmp_path_factory.mktemp("c_model"), "model")
 
 
 @pytest.fixture(scope="session")
@@ -63,8 +73,8 @@ def case1(fmus) -> RunResult:
 
 
 @pytest.fixture(scope="session")
-def case1_euler(fmus, controller_fmu) -> RunResult:
-    p = adaptation_parameter(controller_fmu)
+def case1_euler(fmus) -> RunResult:
+    p = adaptation_parameter(fmus[1])
     if p is None:
         pytest.skip("the controller FMU has no adaptation-method parameter: only the exact-hold check applies")
     r = run(*fmus, apply_set(builtin_scenario("case1"), f"controller.{p[0]}={p[1]}"), progress=False)
@@ -94,10 +104,10 @@ def _max_dU(r, g, idx, mask=slice(None)):
     return max(np.max(np.abs(r[f"U{j}"][idx][mask] - g[f"U{j}"][mask])) for j in (1, 2, 3))
 
 
-def test_case1_defaults_are_the_paper_case(controller_fmu, plant_fmu):
+def test_case1_defaults_are_the_paper_case(fmus):
     """case1.toml sets nothing: the FMUs' defaults must be MODEL.md section 3's case 1."""
-    p = read_model_description(plant_fmu).variables
-    c = read_model_description(controller_fmu).variables
+    p = read_model_description(fmus[0]).variables
+    c = read_model_description(fmus[1]).variables
     want_p = {"q0": (-1.8, 0.8, -0.6), "qd0": (0, 0, 0), "I0": (0.1, 0.1, 0.1)}
     want_c = {"a_u": (0, 0.8, 0), "a_l": (1.8, 0, 0.6), "a_o": (0.2, 0.2, 0.2), "u_M": (30, 30, 20)}
     for table, want in ((p, want_p), (c, want_c)):
@@ -144,7 +154,7 @@ def test_case1_vs_golden_continuous(case1):
 
 def test_case1_claims(case1):
     cc = cl.claims_from_result(case1)
-    assert {c["id"]: c["holds"] for c in cc.claims} == {
+    assert {c["id"]: c["holds"] for c in cc.claims if c["claimed"]} == {
         "within_bounds": True, "convergence_2s": True, "saturation_at_start": True, "nn_bounded": True}
 
 
@@ -156,6 +166,7 @@ def test_case2_claims_hold(case2):
     assert all(m > 0 for m in margins), margins
     assert verdicts["within_bounds"]["holds"]
     assert verdicts["near_bounds"]["holds"], verdicts["near_bounds"]["detail"]
+    assert verdicts["convergence_2s"]["holds"], verdicts["convergence_2s"]["detail"]
 
 
 def test_h_1e3_stops_with_the_constraint_message(fmus):
@@ -179,10 +190,13 @@ def test_jacobi_runs_case1_to_completion(fmus, case1):
     assert r.ok, r.message
     cc = cl.claims_from_result(r)
     assert all(jd["min_margin"] > 0 for jd in cc.joints)
-    # one step of extra delay: close to, but not the same as, Gauss-Seidel
+    # one step of extra delay: a different sampled loop (C model: max |dq| 0.049 vs Gauss-Seidel,
+    # mostly in the first 0.5 s), converging to the same trajectory
     dq = max(np.max(np.abs(r[f"q{j}"] - case1[f"q{j}"])) for j in (1, 2, 3))
-    print(f"jacobi vs gauss-seidel, case 1: max |dq| = {dq:.3g}")
-    assert 0 < dq < 0.05
+    late = r.time >= 2.0
+    dq_late = max(np.max(np.abs(r[f"q{j}"][late] - case1[f"q{j}"][late])) for j in (1, 2, 3))
+    print(f"jacobi vs gauss-seidel, case 1: max |dq| = {dq:.3g}, for t >= 2 s {dq_late:.3g}")
+    assert dq > 0 and dq_late < 0.01
 
 
 def test_outputs_written_from_session_runs(case1, case2, tmp_path):
