@@ -1,0 +1,33 @@
+#![doc = include_str!("../README.md")]
+
+pub mod adaptation;
+pub mod barrier;
+pub mod control;
+pub mod error;
+pub mod params;
+pub mod rbf;
+pub mod reference;
+// pub mod fmu;  (FMI adapter, added separately)
+
+/// n, the number of joints of the RRP arm (MODEL.md section 1).
+pub const N_JOINTS: usize = 3;
+/// l, the number of RBF nodes of each network, fixed at compile time (MODEL.md 2.6).
+pub const N_NODES: usize = 10;
+
+/// A per-joint vector (joint i is index i − 1).
+pub type Vec3 = nalgebra::Vector3<f64>;
+/// Ŵ ∈ R^{l×n}: column i is joint i's weight vector Ŵ_i of eq. (24).
+pub type Weights = nalgebra::SMatrix<f64, N_NODES, N_JOINTS>;
+/// The RBF basis vector h(Z) ∈ R^l, shared by all joints (MODEL.md 2.6).
+pub type Basis = nalgebra::SVector<f64, N_NODES>;
+
+pub use adaptation::{adaptation_rates, advance_adaptation, AdaptiveState};
+pub use barrier::{
+    active_barrier, barrier_coordinate, barrier_coupling, barrier_lyapunov, one_minus_sinc, sinc,
+    BarrierDistances,
+};
+pub use control::{evaluate, ControllerOutput, Measurement};
+pub use error::{ConstraintViolation, ParameterError, ViolationKind, ViolationPhase};
+pub use params::{AdaptationMethod, ControllerParams, ValueRule};
+pub use rbf::{rbf_basis, rbf_centre};
+pub use reference::{builtin_reference, reference_in_use, Reference};

@@ -1,0 +1,143 @@
+//! The adaptive states Ŵ1, Ŵ2, D̂_r, D̂_a and their laws, eq. (24) (MODEL.md 2.7), with the
+//! integration over one communication step.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::ControllerOutput;
+use crate::params::{AdaptationMethod, ControllerParams};
+use crate::{Vec3, Weights};
+
+/// The controller's internal state: the NN weights and the disturbance-bound estimates.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveState {
+    /// Ŵ1 ∈ R^{l×n}, column i = Ŵ1_i (eq. (17)).
+    pub w1: Weights,
+    /// Ŵ2 ∈ R^{l×n}, column i = Ŵ2_i (eq. (21)).
+    pub w2: Weights,
+    /// D̂_r, estimate of the bound D_r (eq. (17)).
+    pub dr: Vec3,
+    /// D̂_a, estimate of the bound D_a (eq. (21)).
+    pub da: Vec3,
+}
+
+impl AdaptiveState {
+    /// Every element at its start value `W1_0`, `W2_0`, `Dr_0`, `Da_0` (0.1 by default).
+    pub fn initial(p: &ControllerParams) -> Self {
+        AdaptiveState {
+            w1: Weights::repeat(p.w1_0),
+            w2: Weights::repeat(p.w2_0),
+            dr: Vec3::repeat(p.dr_0),
+            da: Vec3::repeat(p.da_0),
+        }
+    }
+
+    /// ‖Ŵ1‖, Frobenius norm (the `W1_norm` output).
+    pub fn w1_norm(&self) -> f64 {
+        self.w1.norm()
+    }
+
+    /// ‖Ŵ2‖, Frobenius norm (the `W2_norm` output).
+    pub fn w2_norm(&self) -> f64 {
+        self.w2.norm()
+    }
+
+    /// Whether every element is finite (an FMU state or a step result can be checked with it).
+    pub fn is_finite(&self) -> bool {
+        self.w1.iter().all(|x| x.is_finite())
+            && self.w2.iter().all(|x| x.is_finite())
+            && self.dr.iter().all(|x| x.is_finite())
+            && self.da.iter().all(|x| x.is_finite())
+    }
+}
+
+/// The forcing terms of (24), i.e. the rates without the σ-modification:
+/// (h1 e2ᵀ, h2 e3ᵀ as l×n matrices, e2 ∘ tanh(e2/η1), e3 ∘ tanh(e3/η3)); the tanh values are
+/// the ones [`crate::evaluate`] computed for (17) and (21).
+#[inline]
+fn forcing(out: &ControllerOutput) -> (Weights, Weights, Vec3, Vec3) {
+    let w1 = out.h1 * out.e2.transpose();
+    let w2 = out.h2 * out.e3.transpose();
+    let dr = out.e2.component_mul(&out.smooth_sign_e2);
+    let da = out.e3.component_mul(&out.smooth_sign_e3);
+    (w1, w2, dr, da)
+}
+
+/// The right-hand side of eq. (24), per joint i:
+/// dŴ1_i/dt = −Γ1 (e2,i h1 + σ1 Ŵ1_i), dŴ2_i/dt = −Γ2 (e3,i h2 + σ2 Ŵ2_i),
+/// dD̂_r,i/dt = e2,i tanh(e2,i/η1) − σ_r D̂_r,i, dD̂_a,i/dt = e3,i tanh(e3,i/η3) − σ_a D̂_a,i.
+/// Γ and σ come from `p`; e2, e3, h1, h2 and the tanh values from `out` (η as `out` was
+/// evaluated with).
+pub fn adaptation_rates(
+    p: &ControllerParams,
+    a: &AdaptiveState,
+    out: &ControllerOutput,
+) -> AdaptiveState {
+    let (f_w1, f_w2, f_dr, f_da) = forcing(out);
+    AdaptiveState {
+        w1: -(f_w1 + a.w1 * p.sigma1) * p.gamma1,
+        w2: -(f_w2 + a.w2 * p.sigma2) * p.gamma2,
+        dr: f_dr - a.dr * p.sigma_r,
+        da: f_da - a.da * p.sigma_a,
+    }
+}
+
+/// The exact solution of ẋ = −λ x + f over h with λ, f constant:
+/// x(h) = x e^{−λh} + f (1 − e^{−λh})/λ. Returns (e^{−λh}, (1 − e^{−λh})/λ), the second as
+/// h φ(λh) with φ(y) = −expm1(−y)/y, which has no cancellation at small λh and tends to h
+/// (φ(0) = 1) when λh underflows.
+#[inline]
+fn hold_factors(lambda: f64, h: f64) -> (f64, f64) {
+    let y = lambda * h;
+    let decay = (-y).exp();
+    let phi = if y > 0.0 { -(-y).exp_m1() / y } else { 1.0 };
+    (decay, h * phi)
+}
+
+/// Advance the adaptive states from t to t + h with e2, e3, h1, h2 of `out` (all at t) held,
+/// by `p.adaptation`:
+/// - [`AdaptationMethod::ExactHold`]: the exact solution of the held dynamics. For Ŵ1,
+///   λ = Γ1 σ1 and f = −Γ1 e2 h1ᵀ, so Ŵ1(t+h) = Ŵ1 e^{−Γ1σ1h} − (e2 h1ᵀ/σ1)(1 − e^{−Γ1σ1h});
+///   likewise Ŵ2; for D̂_r, λ = σ_r and f = e2 ∘ tanh(e2/η1); likewise D̂_a.
+/// - [`AdaptationMethod::ExplicitEuler`]: a + h · [`adaptation_rates`] at t.
+pub fn advance_adaptation(
+    p: &ControllerParams,
+    a: &AdaptiveState,
+    out: &ControllerOutput,
+    h: f64,
+) -> AdaptiveState {
+    match p.adaptation {
+        AdaptationMethod::ExplicitEuler => {
+            let rate = adaptation_rates(p, a, out);
+            AdaptiveState {
+                w1: a.w1 + rate.w1 * h,
+                w2: a.w2 + rate.w2 * h,
+                dr: a.dr + rate.dr * h,
+                da: a.da + rate.da * h,
+            }
+        }
+        AdaptationMethod::ExactHold => {
+            let (f_w1, f_w2, f_dr, f_da) = forcing(out);
+            // The paper's rates coincide (Γ1σ1 = Γ2σ2, σ_r = σ_a): compute each pair once.
+            let lambda_w1 = p.gamma1 * p.sigma1;
+            let lambda_w2 = p.gamma2 * p.sigma2;
+            let (decay_w1, gain_w1) = hold_factors(lambda_w1, h);
+            let (decay_w2, gain_w2) = if lambda_w2 == lambda_w1 {
+                (decay_w1, gain_w1)
+            } else {
+                hold_factors(lambda_w2, h)
+            };
+            let (decay_dr, gain_dr) = hold_factors(p.sigma_r, h);
+            let (decay_da, gain_da) = if p.sigma_a == p.sigma_r {
+                (decay_dr, gain_dr)
+            } else {
+                hold_factors(p.sigma_a, h)
+            };
+            AdaptiveState {
+                w1: a.w1 * decay_w1 - f_w1 * (p.gamma1 * gain_w1),
+                w2: a.w2 * decay_w2 - f_w2 * (p.gamma2 * gain_w2),
+                dr: a.dr * decay_dr + f_dr * gain_dr,
+                da: a.da * decay_da + f_da * gain_da,
+            }
+        }
+    }
+}
