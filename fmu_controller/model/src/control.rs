@@ -26,7 +26,7 @@ pub struct Measurement {
 }
 
 /// Everything the controller computes at one instant; all values finite.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 pub struct ControllerOutput {
     /// U = u_M ∘ tanh(u/u_M), the saturated voltage sent to the plant (Remark 5).
     pub u_sat: Vec3,

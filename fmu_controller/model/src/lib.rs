@@ -4,10 +4,10 @@ pub mod adaptation;
 pub mod barrier;
 pub mod control;
 pub mod error;
+pub mod fmu;
 pub mod params;
 pub mod rbf;
 pub mod reference;
-// pub mod fmu;  (FMI adapter, added separately)
 
 /// n, the number of joints of the RRP arm (MODEL.md section 1).
 pub const N_JOINTS: usize = 3;
