@@ -1,0 +1,8 @@
+//! System-level pieces written in Rust: scenario files read with serde, and the monolithic
+//! closed loop of plant and controller without FMI (continuous-time reference and sampled-data
+//! floor). The integration tests under `tests/tests/` load the packaged FMUs from `target/fmu`.
+
+pub mod closed_loop;
+pub mod csv;
+pub mod master;
+pub mod scenario;

@@ -2,11 +2,11 @@
 
 pub mod disturbances;
 pub mod dynamics;
+pub mod fmu;
 pub mod integrator;
 pub mod params;
 pub mod state;
 pub mod step;
-// pub mod fmu;  (FMI adapter, added separately)
 
 /// A 3-vector of joint quantities (statically sized: no heap).
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -36,7 +36,6 @@ const FMU_CRATES: [&str; 2] = ["fmu_plant", "fmu_controller"];
 const PAPER: &str = "\u{201c}Neural Adaptive Tracking Control for an Uncertain Robot Manipulator \
                      with Time-Varying Joint Space Constraints\u{201d}";
 
-#[allow(dead_code)] // TODO(tables): used once plant_model::fmu::table() is wired
 fn plant_reference() -> String {
     format!(
         "{PAPER}: the RRP manipulator with DC motors, eqs. (1)-(2), with the disturbances and \
@@ -44,7 +43,6 @@ fn plant_reference() -> String {
     )
 }
 
-#[allow(dead_code)] // TODO(tables): used once controller_model::fmu::table() is wired
 fn controller_reference() -> String {
     format!(
         "{PAPER}: the neural adaptive barrier-Lyapunov controller, eqs. (5)-(24), with the \
@@ -83,11 +81,8 @@ fn prepare<M>(table: &VariableTable<M>, paper_reference: &str) -> Result<Prepare
 /// and the staleness test both read this list.
 fn workspace_fmus() -> Result<Vec<Prepared>, String> {
     let fmus: Vec<Prepared> = vec![
-        // TODO(tables): plant_model::fmu::table() and controller_model::fmu::table() are being
-        // written; uncomment each line as its table lands, run `cargo fmu --update` and commit
-        // the generated <id>/modelDescription.xml.
-        // prepare(plant_model::fmu::table(), &plant_reference())?,
-        // prepare(controller_model::fmu::table(), &controller_reference())?,
+        prepare(plant_model::fmu::table(), &plant_reference())?,
+        prepare(controller_model::fmu::table(), &controller_reference())?,
     ];
     for fmu in &fmus {
         if !FMU_CRATES.contains(&fmu.model_identifier) {
