@@ -4,5 +4,6 @@
 
 pub mod closed_loop;
 pub mod csv;
+pub mod golden;
 pub mod master;
 pub mod scenario;

@@ -57,9 +57,11 @@ fn run() -> Result<(), String> {
                     .map_err(|e| format!("--record-interval: {e}"))?
             }
             "--out" => out = Some(PathBuf::from(value()?)),
-            other => return Err(format!(
+            other => {
+                return Err(format!(
                 "unknown argument `{other}` (see the doc comment of tests/src/bin/closed_loop.rs)"
-            )),
+            ))
+            }
         }
     }
     let scenario = Scenario::from_file(&scenario_path)?;
