@@ -58,12 +58,18 @@ pub trait FmuModel: Default + Clone + Send + Serialize + DeserializeOwned + 'sta
 
     /// Bring every output up to date with the current inputs, parameters and state at `time`.
     /// The runtime calls it before an output is read (or a step is taken) when something it
-    /// depends on has changed since the last call. An `Err` is a failed computation: the
-    /// runtime keeps the last good outputs and enters the FMI Error state.
+    /// depends on has changed since the last call (a set, entering or leaving initialization, a
+    /// step), always on a copy. An `Err` is a failed computation: the runtime keeps the last
+    /// good outputs and enters the FMI Error state, where it calls this no more. In
+    /// [`Phase::Initialization`] the state is not initialized yet (`exit_initialization` has not
+    /// run): compute the outputs from the parameters.
     fn update_outputs(&mut self, time: f64, phase: Phase) -> Result<(), ModelError>;
 
     /// Advance from `time` to `time + step` with the inputs held, outputs up to date at `time`
-    /// (the runtime calls `update_outputs` first). Runs on a copy: an `Err` (a failed
-    /// computation) leaves the committed instance as it was and enters the Error state.
+    /// (the runtime calls `update_outputs` first). `time` is the master's
+    /// currentCommunicationPoint (within 1e-9·max(1, |t|) of the instance's time) and `step` is
+    /// finite and > 0; the instance's new time is `time + step`. Runs on a copy: an `Err` (a
+    /// failed computation) leaves the committed instance as it was and enters the Error state.
+    /// Must not allocate: the runtime allocates nothing around it.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError>;
 }

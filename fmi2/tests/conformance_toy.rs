@@ -9,7 +9,7 @@ mod toy;
 
 use fmi2::conformance::{self, Session, Subject};
 use fmi2::{State, Status};
-use toy::vr;
+use toy::{vr, Toy};
 
 fmi2::export_fmu!(toy::Toy);
 
@@ -193,9 +193,13 @@ fn panics_everywhere_are_fatal_and_contained() {
     let mut session = Session::in_state(&subject, State::StepComplete).unwrap();
     assert_eq!(session.set_integers(&[vr("fault")], &[2]), Status::Ok);
     assert_eq!(session.step(), Status::Fatal);
-    assert!(session
-        .log
-        .contains(&["fmi2DoStep", "panic", "toy panic in do_step"]));
+    assert!(session.log.contains(&[
+        "fmi2DoStep",
+        "panic",
+        "toy panic in do_step",
+        "(at ",
+        "toy/mod.rs:"
+    ]));
     session.free();
     // The process and other instances live on.
     let mut other = Session::in_state(&subject, State::StepComplete).unwrap();
@@ -298,4 +302,56 @@ fn fmu_state_blob_is_json_behind_the_header() {
         .log
         .contains(&["fmi2DeSerializeFMUstate", "a = -1", "must be > 0"]));
     assert!(slot.is_null());
+}
+
+/// Another model type: its functions must refuse a handle of the toy (each model's handles
+/// carry the identity of its table).
+#[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+struct Other;
+
+impl fmi2::FmuModel for Other {
+    fn table() -> &'static fmi2::model_description::VariableTable<Self> {
+        static TABLE: std::sync::OnceLock<fmi2::model_description::VariableTable<Other>> =
+            std::sync::OnceLock::new();
+        TABLE.get_or_init(|| {
+            let mut info = Toy::table().info.clone();
+            info.model_identifier = "other";
+            fmi2::model_description::VariableTable::new(info, Other::default)
+        })
+    }
+    fn exit_initialization(&mut self, _: f64) -> Result<(), fmi2::ModelError> {
+        Ok(())
+    }
+    fn update_outputs(&mut self, _: f64, _: fmi2::Phase) -> Result<(), fmi2::ModelError> {
+        Ok(())
+    }
+    fn do_step(&mut self, _: f64, _: f64) -> Result<(), fmi2::ModelError> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_handle_of_another_model_is_refused() {
+    let subject = subject();
+    let mut session = Session::in_state(&subject, State::StepComplete).unwrap();
+    // SAFETY: the handle is live; the point is that `Other`'s functions do not use it.
+    unsafe {
+        assert_eq!(fmi2::ffi::do_step::<Other>(session.c, 0.0, 0.01, 0), 3);
+        assert_eq!(fmi2::ffi::reset::<Other>(session.c), 3);
+        fmi2::ffi::free_instance::<Other>(session.c);
+    }
+    assert_eq!(session.step(), Status::Ok);
+}
+
+#[test]
+fn output_array_overlapping_the_vr_array_is_refused() {
+    let subject = subject();
+    let session = Session::in_state(&subject, State::StepComplete).unwrap();
+    let mut buffer = [vr("y"), vr("z"), 0, 0];
+    // SAFETY: a live handle; the arrays overlap on purpose, which the FMU refuses before
+    // making slices of them.
+    let got = unsafe { fmi2GetInteger(session.c, buffer.as_ptr(), 2, buffer.as_mut_ptr().cast()) };
+    assert_eq!(got, 3);
+    assert!(session.log.contains(&["fmi2GetInteger", "overlaps"]));
+    assert_eq!(buffer, [vr("y"), vr("z"), 0, 0]);
 }

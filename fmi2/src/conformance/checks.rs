@@ -2046,3 +2046,37 @@ pub fn panic_is_fatal_and_contained(subject: &Subject) -> Result<(), String> {
     bystander.run(2, 0)?;
     Ok(())
 }
+
+/// Handles of FMU `a` given to the functions of FMU `b` (another FMU loaded in the same
+/// process) are refused with fmi2Error, fmi2FreeInstance ignores them, and `a` goes on. Not in
+/// [`CHECKS`]: it takes two subjects.
+pub fn foreign_instance_handles_refused(a: &Subject, b: &Subject) -> Result<(), String> {
+    let mut session = Session::in_state(a, State::StepComplete)?;
+    let mut failures = Vec::new();
+    for row in TABLE.iter().filter(|row| row.takes_instance) {
+        if let Some(got) = invoke(
+            b,
+            session.c,
+            row.function,
+            session.time,
+            ptr::null_mut(),
+            &[],
+        ) {
+            if got != Status::Error {
+                failures.push(format!(
+                    "{} of the other FMU accepted the handle: {}",
+                    row.name,
+                    got.name()
+                ));
+            }
+        }
+    }
+    if let Err(error) = expect(
+        session.step(),
+        Status::Ok,
+        "fmi2DoStep after the other FMU's calls",
+    ) {
+        failures.push(error);
+    }
+    collect(failures)
+}

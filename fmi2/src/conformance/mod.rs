@@ -26,7 +26,7 @@ mod recorder;
 mod session;
 
 pub use api::{Api, Inner, Of, Symbols};
-pub use checks::CHECKS;
+pub use checks::{foreign_instance_handles_refused, CHECKS};
 pub use recorder::{LogEntry, LogRecorder};
 pub use session::{expect, status, Session};
 

@@ -1,7 +1,7 @@
 //! The C boundary: one generic function per FMI 2.0 function, called by the shims that
 //! [`export_fmu!`](crate::export_fmu) emits (compiled once per model, not once per symbol).
 //!
-//! Every function with an instance argument goes through [`guard`]: NULL (or foreign) handle →
+//! Every function with an instance argument goes through `guard`: NULL (or foreign) handle →
 //! `fmi2Error`; then, inside `catch_unwind`, the state check of [`crate::state::TABLE`], then the
 //! arguments (NULL only with a zero length), then the safe logic of `instance.rs`. A panic
 //! becomes `fmi2Fatal`, a log line, and a poisoned instance that accepts only fmi2FreeInstance.
@@ -15,7 +15,6 @@
 mod export;
 
 use std::ffi::{c_char, c_void, CStr};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use fmi_sys::fmi2 as sys;
@@ -29,6 +28,7 @@ use crate::guid::guid;
 use crate::instance::{refused, Fault, Instance, Outcome};
 use crate::logger::{log_without_instance, Category, Logger};
 use crate::model::FmuModel;
+use crate::panic::{guarded, install_hook};
 use crate::state::Function;
 use crate::status::Status;
 
@@ -49,17 +49,6 @@ unsafe fn instance_ptr<M: FmuModel>(c: fmi2Component) -> Option<*mut Instance<M>
     (tag == Instance::<M>::tag()).then_some(instance)
 }
 
-/// Text of a panic payload.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    if let Some(text) = payload.downcast_ref::<&str>() {
-        (*text).to_owned()
-    } else if let Some(text) = payload.downcast_ref::<String>() {
-        text.clone()
-    } else {
-        "(no message)".to_owned()
-    }
-}
-
 /// Runs `body` on the instance behind `c`: NULL check, `catch_unwind`, state check.
 ///
 /// # Safety
@@ -74,22 +63,21 @@ pub(crate) unsafe fn guard<M: FmuModel>(
         // Nothing to log through: there is no instance.
         return Status::Error.to_c();
     };
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = guarded(|| {
         // SAFETY: `instance` is live and this call has exclusive use of it (FMI 2.0: the
         // functions of one instance are not called concurrently).
         let instance = unsafe { &mut *instance };
         instance.enter(function, body)
-    }));
+    });
     match result {
         Ok(status) => status.to_c(),
-        Err(payload) => {
-            let message = panic_message(&*payload);
+        Err(message) => {
             // Logging must not unwind either; if it does, the instance stays Fatal unlogged.
-            let _ = catch_unwind(AssertUnwindSafe(|| {
+            let _ = guarded(|| {
                 // SAFETY: as above; the borrow of the panicked closure has ended.
                 let instance = unsafe { &mut *instance };
                 instance.poison(function, &message);
-            }));
+            });
             Status::Fatal.to_c()
         }
     }
@@ -257,7 +245,8 @@ pub unsafe fn instantiate<M: FmuModel>(
         return ptr::null_mut();
     };
     let environment = callbacks.componentEnvironment;
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    install_hook();
+    let result = guarded(|| {
         let refuse = |message: &str| {
             let message = format!("fmi2Instantiate: {message}");
             // SAFETY: the master's logger and instanceName (NULL or NUL-terminated).
@@ -309,18 +298,15 @@ pub unsafe fn instantiate<M: FmuModel>(
             );
         }
         Box::into_raw(Box::new(instance)).cast::<c_void>()
-    }));
+    });
     match result {
         Ok(handle) => handle,
-        Err(payload) => {
-            let message = format!(
-                "fmi2Instantiate: panic in the FMU: {}",
-                panic_message(&*payload)
-            );
-            let _ = catch_unwind(AssertUnwindSafe(|| {
+        Err(panic) => {
+            let message = format!("fmi2Instantiate: panic in the FMU: {panic}");
+            let _ = guarded(|| {
                 // SAFETY: as above.
                 unsafe { log_without_instance(logger, environment, instance_name, &message) };
-            }));
+            });
             ptr::null_mut()
         }
     }
@@ -335,7 +321,7 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     let Some(instance) = (unsafe { instance_ptr::<M>(c) }) else {
         return;
     };
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = guarded(|| {
         // SAFETY: live, exclusive (FMI contract).
         let state = unsafe { &*instance }.state();
         if !Function::FreeInstance.allowed_in(state) {
@@ -353,7 +339,7 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
             Instance::retire(instance);
             drop(Box::from_raw(instance));
         }
-    }));
+    });
 }
 
 /// fmi2SetupExperiment (`tolerance` is not used: the models have their own tolerances).
