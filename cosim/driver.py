@@ -411,9 +411,10 @@ def run(
     cbuf = (c_double * n_c)()
     pview = np.ctypeslib.as_array(pbuf)
     cview = np.ctypeslib.as_array(cbuf)
+    # Column-major: each result column is then a contiguous view (no copy at the end).
     T = np.empty(n_rows)
-    P = np.empty((n_rows, n_p))
-    C = np.empty((n_rows, n_c))
+    P = np.empty((n_rows, n_p), order="F")
+    C = np.empty((n_rows, n_c), order="F")
     rec = 0
 
     log_start = len(_LOG)
@@ -522,11 +523,11 @@ def run(
         result.log = _LOG[log_start:]
         del _LOG[log_start:]
 
-    cols = {"time": T[:rec].copy()}
+    cols = {"time": T[:rec]}
     for j, name in enumerate(PLANT_COLUMNS):
-        cols[name] = P[:rec, j].copy()
+        cols[name] = P[:rec, j]
     for j, name in enumerate(CONTROLLER_COLUMNS):
-        cols[name] = C[:rec, j].copy()
+        cols[name] = C[:rec, j]
     result.columns = {name: cols[name] for name in GOLDEN_ORDER}
     return result
 
