@@ -74,3 +74,14 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$wanted" ]; then
 else
     say ".venv is up to date with requirements.txt"
 fi
+
+# The benchmarks' extra packages (numba, pythonfmu, pyinstrument: benches/, BENCHMARKS.md).
+bench_stamp=.venv/.requirements-bench.sha256
+bench_wanted="$(sha256sum requirements-bench.txt | cut -d' ' -f1)"
+if [ "$(cat "$bench_stamp" 2>/dev/null)" != "$bench_wanted" ]; then
+    say "installing requirements-bench.txt into .venv"
+    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-bench.txt
+    echo "$bench_wanted" > "$bench_stamp"
+else
+    say ".venv is up to date with requirements-bench.txt"
+fi
