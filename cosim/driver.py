@@ -208,11 +208,15 @@ class FmuUnit:
         resource = (Path(self.unzip_dir) / "resources").as_uri()
         c = self.Instantiate(
             instance_name.encode(), FMI2_COSIMULATION, self.md.guid.encode(), resource.encode(),
-            ctypes.addressof(_callbacks()), 0, 1,
+            ctypes.addressof(_callbacks()), 0, 0,
         )
         if not c:
             raise FmuFailure(self.role, "fmi2Instantiate", 0.0, FMI2_ERROR, _messages_of(instance_name, 0))
-        # Keep only what a master reports (errors and warnings): logAll would log every call.
+        # loggingOn = false at fmi2Instantiate, then switch on just the two status categories: a
+        # master reports errors and warnings, and logAll/logEvents would send every call through
+        # this Python callback (6 per step: it doubled the per-step cost with the Rust FMUs, which
+        # read loggingOn = true as "every category on" and SetDebugLogging as "switch these on").
+        # Errors are logged whatever the categories say (INTERFACE.md).
         cats = (c_char_p * 2)(b"logStatusError", b"logStatusWarning")
         self.SetDebugLogging(c, 1, 2, cats)
         return c
