@@ -1,0 +1,229 @@
+//! Benchmarks of the two FMUs and of the closed loop (issue 6, `BENCHMARKS.md`):
+//!
+//! - `benches/fmu_calls.rs` (`cargo bench -p fmu_benches`): criterion micro-benchmarks of the
+//!   exported C functions of the packaged FMUs, and of the pure model functions beside them;
+//! - `src/bin/end_to_end.rs`: case 1 through every master side by side;
+//! - `src/bin/callgrind_steps.rs`: the harness `scripts/callgrind_counts.sh` runs under
+//!   callgrind for instruction counts per fmi2DoStep.
+//!
+//! This crate calls C function pointers of dynamically loaded FMUs, so it opts out of the
+//! workspace's `unsafe_code = "deny"` (like `fmi2`, the other crate at the C boundary); every
+//! `unsafe` block is in [`fmi`].
+#![allow(unsafe_code)]
+
+pub mod fmi;
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use system_tests::scenario::Scenario;
+
+use crate::fmi::{Fmu, Instance};
+
+/// The repository root.
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from(".."))
+}
+
+/// `target/fmu/<id>.fmu`, or an error saying to run `cargo fmu`.
+pub fn packaged_fmu(model_identifier: &str) -> Result<PathBuf, String> {
+    system_tests::master::fmu_path(model_identifier)
+}
+
+/// The names of a per-joint variable: `q[1] q[2] q[3]`.
+pub fn per_joint(base: &str) -> Vec<String> {
+    (1..=3).map(|i| format!("{base}[{i}]")).collect()
+}
+
+/// The measured plant outputs, in the order of the controller's inputs.
+pub fn measured() -> Vec<String> {
+    ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect()
+}
+
+/// Applies a scenario section by name through the C ABI (numbers to Real or Integer, booleans
+/// to Boolean; arrays element-wise as `name[i]`).
+pub fn apply_section(
+    instance: &mut Instance<'_>,
+    entries: &std::collections::BTreeMap<String, toml::Value>,
+) -> Result<(), String> {
+    fn number(v: &toml::Value) -> Result<f64, String> {
+        match v {
+            toml::Value::Float(x) => Ok(*x),
+            toml::Value::Integer(i) => Ok(*i as f64),
+            toml::Value::Boolean(b) => Ok(f64::from(u8::from(*b))),
+            other => Err(format!("unsupported scenario value `{other}`")),
+        }
+    }
+    for (key, value) in entries {
+        match value {
+            toml::Value::Array(items) => {
+                for (i, item) in items.iter().enumerate() {
+                    instance.set_by_name(&format!("{key}[{}]", i + 1), number(item)?)?;
+                }
+            }
+            scalar => instance.set_by_name(key, number(scalar)?)?,
+        }
+    }
+    Ok(())
+}
+
+/// Both units over the thin importer, initialized, with the value references and buffers of the
+/// exchange: the compiled master of `BENCHMARKS.md` (b). Gauss–Seidel, controller first
+/// (INTERFACE.md "The closed loop"), exactly as `cosim/driver.py` and `system_tests::master`.
+pub struct ThinLoop<'a> {
+    pub plant: Instance<'a>,
+    pub controller: Instance<'a>,
+    plant_outputs: Vec<u32>,
+    controller_inputs: Vec<u32>,
+    controller_u: Vec<u32>,
+    plant_u: Vec<u32>,
+    pub measurements: [f64; 9],
+    pub u: [f64; 3],
+}
+
+impl<'a> ThinLoop<'a> {
+    /// Instantiates, parameterizes (scenario sections) and initializes both units.
+    pub fn new(
+        plant: &'a Fmu,
+        controller: &'a Fmu,
+        scenario: &Scenario,
+        stop_time: f64,
+    ) -> Result<Self, String> {
+        let mut p = plant.instantiate("plant")?;
+        let mut c = controller.instantiate("controller")?;
+        for (instance, entries) in [(&mut p, &scenario.plant), (&mut c, &scenario.controller)] {
+            instance.enter_initialization(stop_time)?;
+            apply_section(instance, entries)?;
+            instance.exit_initialization()?;
+        }
+        Ok(ThinLoop {
+            plant: p,
+            controller: c,
+            plant_outputs: plant.reals(&measured())?,
+            controller_inputs: controller.reals(&measured())?,
+            controller_u: controller.reals(&per_joint("U"))?,
+            plant_u: plant.reals(&per_joint("U"))?,
+            measurements: [0.0; 9],
+            u: [0.0; 3],
+        })
+    }
+
+    /// One communication step from `time`: exchange, then step the controller and the plant.
+    #[inline]
+    pub fn step(&mut self, time: f64, h: f64) -> Result<(), String> {
+        self.plant
+            .get_real(&self.plant_outputs, &mut self.measurements)?;
+        self.controller
+            .set_real(&self.controller_inputs, &self.measurements)?;
+        self.controller.get_real(&self.controller_u, &mut self.u)?;
+        self.plant.set_real(&self.plant_u, &self.u)?;
+        self.controller.do_step(time, h)?;
+        self.plant.do_step(time, h)
+    }
+
+    /// `steps` communication steps from t = 0 (t_k = k h); then the final measurement.
+    pub fn run(&mut self, steps: usize, h: f64) -> Result<(), String> {
+        for k in 0..steps {
+            self.step(k as f64 * h, h)?;
+        }
+        self.plant
+            .get_real(&self.plant_outputs, &mut self.measurements)
+    }
+
+    /// q as last read.
+    pub fn q(&self) -> [f64; 3] {
+        [
+            self.measurements[0],
+            self.measurements[1],
+            self.measurements[2],
+        ]
+    }
+}
+
+/// Number of communication steps of `stop_time` at `h`.
+pub fn step_count(stop_time: f64, h: f64) -> usize {
+    (stop_time / h).round() as usize
+}
+
+/// Median of a non-empty sample.
+pub fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Wall times of `warmup` discarded runs then `runs` measured runs of `f` (each returns its own
+/// timed seconds, so that set-up can be excluded).
+pub fn repeat<F>(warmup: usize, runs: usize, mut f: F) -> Result<Vec<f64>, String>
+where
+    F: FnMut() -> Result<f64, String>,
+{
+    for _ in 0..warmup {
+        f()?;
+    }
+    (0..runs).map(|_| f()).collect()
+}
+
+/// Seconds taken by `f`.
+pub fn timed<T, F: FnOnce() -> T>(f: F) -> (T, f64) {
+    let started = Instant::now();
+    let value = f();
+    (value, started.elapsed().as_secs_f64())
+}
+
+/// The monolithic sampled loop's trajectory of a scenario, for replaying one unit on its own:
+/// `x[k]` = plant outputs (q, q̇, I) at t_k in the order of [`measured`], `u[k]` = the U held over
+/// [t_k, t_k + h]. Feeding `u` to the plant FMU (or `x` to the controller FMU) reproduces the
+/// closed loop exactly, so a unit is timed on the states and inputs of case 1.
+#[derive(Clone, Debug)]
+pub struct Replay {
+    pub h: f64,
+    pub time: Vec<f64>,
+    pub x: Vec<[f64; 9]>,
+    pub u: Vec<[f64; 3]>,
+}
+
+impl Replay {
+    /// Case 1 (FMU defaults) up to `stop_time`.
+    pub fn case1(stop_time: f64) -> Result<Self, String> {
+        let scenario = Scenario::builtin("case1")?;
+        let mut setup = system_tests::closed_loop::ClosedLoopSetup::from_scenario(&scenario)?;
+        setup.stop_time = stop_time;
+        let record = system_tests::closed_loop::run_sampled(&setup, 1);
+        if let Some(failure) = record.failure {
+            return Err(failure);
+        }
+        let mut replay = Replay {
+            h: setup.step_size,
+            time: Vec::with_capacity(record.samples.len()),
+            x: Vec::with_capacity(record.samples.len()),
+            u: Vec::with_capacity(record.samples.len()),
+        };
+        for s in &record.samples {
+            replay.time.push(s.time);
+            let p = &s.plant;
+            replay.x.push([
+                p.q[0], p.q[1], p.q[2], p.qd[0], p.qd[1], p.qd[2], p.i[0], p.i[1], p.i[2],
+            ]);
+            replay
+                .u
+                .push([s.output.u_sat[0], s.output.u_sat[1], s.output.u_sat[2]]);
+        }
+        Ok(replay)
+    }
+
+    /// Communication steps available (the last sample has no step after it).
+    pub fn steps(&self) -> usize {
+        self.time.len().saturating_sub(1)
+    }
+}

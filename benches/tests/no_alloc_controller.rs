@@ -1,0 +1,50 @@
+//! No heap allocation in the controller FMU's fmi2SetReal, fmi2GetReal (output evaluation) and
+//! fmi2DoStep after initialization, over the whole of case 1 (100 000 steps; the measurements
+//! replayed from the monolithic loop, so the controller computes exactly the closed loop's U).
+//! One `#[test]`: the counter is process-wide. Why this is the shipped code: `common/mod.rs`.
+#![allow(unsafe_code)]
+
+mod common;
+
+use controller_model::fmu::ControllerFmu;
+use fmu_benches::{measured, per_joint, Replay};
+
+fmi2::export_fmu!(controller_model::fmu::ControllerFmu);
+
+#[global_allocator]
+static GLOBAL: common::Counting = common::Counting;
+
+#[test]
+fn controller_hot_path_allocates_nothing() {
+    let replay = Replay::case1(10.0).expect("the monolithic loop runs case 1");
+    let subject = fmi2::conformance::Subject::from_table(
+        fmi2::linked_api!(),
+        fmi2::guid::<ControllerFmu>(),
+        <ControllerFmu as fmi2::FmuModel>::table(),
+    );
+    let inputs = common::vrs(&subject, &measured());
+    let outputs = common::vrs(&subject, &per_joint("U"));
+    let (allocations, last) = common::count_hot_loop::<ControllerFmu>(
+        fmi2::linked_api!(),
+        &inputs,
+        &|k| replay.x[k].to_vec(),
+        &outputs,
+        replay.steps(),
+        10,
+        replay.h,
+    );
+    let steps = replay.steps();
+    // Not bit-equal: the runtime evaluates the outputs at its own time, t_(k-1) + h, where the
+    // monolithic loop uses k h (an ulp apart): ~1e-13 V after 100 000 steps.
+    for (fmu, monolithic) in last.iter().zip(&replay.u[steps - 1]) {
+        assert!(
+            (fmu - monolithic).abs() <= 1e-9,
+            "U(t_N-1) = {last:?}, monolithic {:?}",
+            replay.u[steps - 1]
+        );
+    }
+    assert_eq!(
+        allocations, 0,
+        "heap allocations in the controller's Set/Get/DoStep"
+    );
+}

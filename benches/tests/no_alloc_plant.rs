@@ -1,0 +1,47 @@
+//! No heap allocation in the plant FMU's fmi2SetReal, fmi2GetReal and fmi2DoStep after
+//! initialization, over the whole of case 1 (100 000 steps; U replayed from the monolithic
+//! loop, so the plant goes through exactly the states of the closed loop). One `#[test]`: the
+//! counter is process-wide. Why this is the shipped code: `common/mod.rs`.
+#![allow(unsafe_code)]
+
+mod common;
+
+use fmu_benches::{measured, per_joint, Replay};
+use plant_model::fmu::PlantFmu;
+
+fmi2::export_fmu!(plant_model::fmu::PlantFmu);
+
+#[global_allocator]
+static GLOBAL: common::Counting = common::Counting;
+
+#[test]
+fn plant_hot_path_allocates_nothing() {
+    let replay = Replay::case1(10.0).expect("the monolithic loop runs case 1");
+    let subject = fmi2::conformance::Subject::from_table(
+        fmi2::linked_api!(),
+        fmi2::guid::<PlantFmu>(),
+        <PlantFmu as fmi2::FmuModel>::table(),
+    );
+    let inputs = common::vrs(&subject, &per_joint("U"));
+    let outputs = common::vrs(&subject, &measured());
+    let (allocations, last) = common::count_hot_loop::<PlantFmu>(
+        fmi2::linked_api!(),
+        &inputs,
+        &|k| replay.u[k].to_vec(),
+        &outputs,
+        replay.steps(),
+        10,
+        replay.h,
+    );
+    // The replay reproduced the closed loop (the FMU computed what the monolithic loop did).
+    let steps = replay.steps();
+    assert_eq!(
+        last.as_slice(),
+        &replay.x[steps - 1][..],
+        "x(t_N-1) read before the last step"
+    );
+    assert_eq!(
+        allocations, 0,
+        "heap allocations in the plant's Set/Get/DoStep"
+    );
+}
