@@ -278,6 +278,15 @@ pub fn run_cosimulation(
                     .map_err(|e| format!("controller fmi2SetReal: {e}"))?;
             }
         }
+        // The end point: outputs only.
+        if ordering == Ordering::GaussSeidel {
+            lp.measure()?;
+            lp.actuate()?;
+        }
+        let (q, u) = lp.latest();
+        trajectory.time.push(steps as f64 * h);
+        trajectory.q.push(q);
+        trajectory.u_sat.push(u);
         Ok(())
     };
     if let Err(message) = run() {

@@ -1,0 +1,378 @@
+"""Helpers of the interoperability tests (tests/python/test_interop_*.py) and docs/masters.md.
+
+* :func:`traced_fmu`: a copy of an FMU whose binary is the tracing / fault-injecting shim
+  ``fmu_tracer.c`` (gcc), the real binary beside it; :func:`read_trace` parses what it wrote.
+* one runner per independent master (libcosim, Ecos, fmu-manipulation-toolbox's container run
+  by fmpy, fmpy.simulate_fmu, fmpy.ssp), each returning a :class:`MasterRun` with the same
+  column names as our driver (``cosim.driver``): ``time``, ``q1..q3``, ``qdot1..3``, ``I1..3``,
+  ``U1..3``, ``xi1..3``;
+* :func:`compare`: the largest differences of two runs on their common time points.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time as _time
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+REPO_ROOT = HERE.parents[1]
+if str(REPO_ROOT) not in sys.path:
+    sys.path.insert(0, str(REPO_ROOT))
+
+JOINTS = (1, 2, 3)
+#: plant outputs and controller outputs every runner reports (our driver's column names)
+PLANT_SIGNALS = {f"{c}{i}": f"{v}[{i}]" for v, c in (("q", "q"), ("qd", "qdot"), ("I", "I")) for i in JOINTS}
+CONTROLLER_SIGNALS = {f"{c}{i}": f"{v}[{i}]" for v, c in (("U", "U"), ("xi", "xi")) for i in JOINTS}
+#: the closed loop of INTERFACE.md: (plant output, controller input) and (controller output, plant input)
+PLANT_TO_CONTROLLER = [(f"{v}[{i}]", f"{v}[{i}]") for v in ("q", "qd", "I") for i in JOINTS]
+CONTROLLER_TO_PLANT = [(f"U[{i}]", f"U[{i}]") for i in JOINTS]
+
+
+@dataclass
+class MasterRun:
+    master: str
+    version: str
+    columns: dict[str, np.ndarray]
+    completed: bool
+    message: str = ""
+    wall_time: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.columns[key]
+
+
+def package_version(name: str) -> str:
+    from importlib.metadata import version
+
+    return version(name)
+
+
+# ---------------------------------------------------------------------------------------------
+# Tracing shim
+# ---------------------------------------------------------------------------------------------
+
+
+def _fmu_identifier(fmu: Path) -> str:
+    with zipfile.ZipFile(fmu) as zf:
+        md = zf.read("modelDescription.xml").decode()
+    m = re.search(r'<CoSimulation[^>]*modelIdentifier="([^"]+)"', md)
+    if not m:
+        raise ValueError(f"{fmu}: no CoSimulation modelIdentifier")
+    return m.group(1)
+
+
+def traced_fmu(src: str | Path, out_dir: str | Path) -> Path:
+    """Copy ``src`` to ``out_dir`` with the tracing shim as its binary (see fmu_tracer.c)."""
+    import fmpy
+
+    src, out_dir = Path(src), Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ident = _fmu_identifier(src)
+    shim = out_dir / f"{ident}.shim.so"
+    include = Path(fmpy.__file__).parent / "c-code"
+    cc = shutil.which("gcc") or shutil.which("cc")
+    if cc is None:
+        raise RuntimeError("no C compiler: the tracing shim cannot be built")
+    subprocess.run([cc, "-O2", "-shared", "-fPIC", f"-DMODEL_ID=\"{ident}\"", f"-I{include}", "-o", str(shim),
+                    str(HERE / "fmu_tracer.c"), "-ldl", "-lpthread"], check=True, capture_output=True, text=True)
+    out = out_dir / src.name
+    binary = f"binaries/linux64/{ident}.so"
+    with zipfile.ZipFile(src) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item)
+            if item.filename == binary:
+                zout.writestr(_exe(f"binaries/linux64/{ident}.traced.so"), data)
+                zout.writestr(_exe(binary), shim.read_bytes())
+            else:
+                zout.writestr(item, data)
+    return out
+
+
+def _exe(name: str) -> zipfile.ZipInfo:
+    info = zipfile.ZipInfo(name, date_time=(1980, 1, 1, 0, 0, 0))
+    info.external_attr = 0o755 << 16
+    info.compress_type = zipfile.ZIP_DEFLATED
+    return info
+
+
+def read_trace(path: str | Path) -> list[dict[str, str]]:
+    """The TRACE lines of ``path`` as dicts (key=value pairs)."""
+    rows = []
+    p = Path(path)
+    if not p.exists():
+        return rows
+    for line in p.read_text().splitlines():
+        if not line.startswith("TRACE "):
+            continue
+        rows.append(dict(kv.split("=", 1) for kv in line[6:].split() if "=" in kv))
+    return rows
+
+
+# ---------------------------------------------------------------------------------------------
+# Model descriptions
+# ---------------------------------------------------------------------------------------------
+
+
+def value_references(fmu: str | Path) -> dict[str, int]:
+    """name -> value reference of every variable of ``fmu``."""
+    from fmpy import read_model_description
+
+    return {v.name: v.valueReference for v in read_model_description(str(fmu)).modelVariables}
+
+
+# ---------------------------------------------------------------------------------------------
+# libcosim (libcosimpy)
+# ---------------------------------------------------------------------------------------------
+
+NS = 1_000_000_000  # libcosim counts time in integer nanoseconds
+
+
+def run_libcosim(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: float = 10.0,
+                 step_size: float = 1e-4, ssp: str | Path | None = None) -> MasterRun:
+    """Case 1 (FMU defaults) in libcosim's fixed-step algorithm: ``step_size`` and ``stop_time``
+    in integer nanoseconds (1e-4 s = 100000 ns). Either the two FMUs are added as local slaves
+    and connected here, or ``ssp`` (an .ssp archive or a folder with SystemStructure.ssd) is
+    loaded with ``CosimExecution.from_ssp_file``. A time-series observer records every step."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+
+    log_output_level(CosimLogLevel.WARNING)  # its default is a debug line per FMI Library call
+    h_ns, stop_ns = int(round(step_size * NS)), int(round(stop_time * NS))
+    n_steps = stop_ns // h_ns
+    if ssp is None:
+        ex = CosimExecution.from_step_size(step_size=h_ns)
+        plant = ex.add_local_slave(CosimLocalSlave(fmu_path=str(plant_fmu), instance_name="plant"))
+        ctrl = ex.add_local_slave(CosimLocalSlave(fmu_path=str(controller_fmu), instance_name="controller"))
+    else:
+        ex = CosimExecution.from_ssp_file(ssp_path=str(ssp), step_size=h_ns)
+        plant = ex.slave_index_from_instance_name("plant")
+        ctrl = ex.slave_index_from_instance_name("controller")
+        if plant is None or ctrl is None:
+            raise RuntimeError(f"{ssp}: no components named plant and controller: {list(ex.slave_infos())}")
+    pvr, cvr = value_references(plant_fmu), value_references(controller_fmu)
+    if ssp is None:
+        for out, inp in PLANT_TO_CONTROLLER:
+            if ex.connect_real_variables(plant, pvr[out], ctrl, cvr[inp]) != 0:  # returns the C code
+                raise RuntimeError(f"libcosim: cannot connect plant.{out} -> controller.{inp}: {_cosim_error()}")
+        for out, inp in CONTROLLER_TO_PLANT:
+            if ex.connect_real_variables(ctrl, cvr[out], plant, pvr[inp]) != 0:
+                raise RuntimeError(f"libcosim: cannot connect controller.{out} -> plant.{inp}: {_cosim_error()}")
+    obs = CosimObserver.create_time_series(buffer_size=n_steps + 10)
+    assert ex.add_observer(obs)
+    watched = [(plant, pvr[n], col) for col, n in PLANT_SIGNALS.items()] + \
+              [(ctrl, cvr[n], col) for col, n in CONTROLLER_SIGNALS.items()]
+    for slave, vr, _ in watched:
+        assert obs.start_time_series(slave, vr, CosimVariableType.REAL)
+    t0 = _time.perf_counter()
+    ok = ex.simulate_until(target_time=stop_ns)
+    wall = _time.perf_counter() - t0
+    status = ex.status()
+    cols: dict[str, np.ndarray] = {}
+    for slave, vr, col in watched:
+        tp, steps, vals = obs.time_series_real_samples(slave, vr, from_step=0, sample_count=n_steps + 5)
+        cols.setdefault("time", np.asarray(tp, dtype=np.int64) / NS)
+        cols[col] = np.asarray(vals)
+    msg = "" if ok else f"simulate_until returned failure: {_cosim_error()}"
+    reached = status.current_time / NS
+    return MasterRun("libcosim", package_version("libcosimpy"), cols, bool(ok) and abs(reached - stop_time) < 1e-9,
+                     msg, wall, {"current_time": reached, "error_code": status.error_code, "state": status.state})
+
+
+def _cosim_error() -> str:
+    from libcosimpy._internal import get_last_error_message
+
+    return get_last_error_message()
+
+
+# ---------------------------------------------------------------------------------------------
+# Ecos (ecospy)
+# ---------------------------------------------------------------------------------------------
+
+
+def run_ecos(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: float = 10.0,
+             step_size: float = 1e-4) -> MasterRun:
+    """Case 1 in Ecos: both FMUs loaded in process, connected with ``instance::name``
+    identifiers, fixed step. Recorded by a post-step listener reading full doubles (Ecos' own
+    CSV writer prints 6 decimals, too few for a like-for-like comparison)."""
+    from ctypes import byref, c_double
+
+    from ecospy import EcosLib, EcosSimulation, EcosSimulationStructure, SimulationListener
+    from ecospy.lib import dll
+
+    EcosLib.set_log_level("warn")
+    ss = EcosSimulationStructure()
+    ss.add_model("plant", str(plant_fmu))
+    ss.add_model("controller", str(controller_fmu))
+    for out, inp in PLANT_TO_CONTROLLER:
+        ss.make_real_connection(f"plant::{out}", f"controller::{inp}")
+    for out, inp in CONTROLLER_TO_PLANT:
+        ss.make_real_connection(f"controller::{out}", f"plant::{inp}")
+    sim = EcosSimulation(structure=ss, step_size=step_size)
+    ids = {col: f"plant::{n}".encode() for col, n in PLANT_SIGNALS.items()}
+    ids |= {col: f"controller::{n}".encode() for col, n in CONTROLLER_SIGNALS.items()}
+    n_steps = int(round(stop_time / step_size))
+    data = np.full((n_steps + 1, len(ids) + 1), np.nan)
+    get_real = dll.ecos_simulation_get_real  # argtypes set by EcosSimulation
+    value = c_double()
+    handle = sim.sim
+    row = [0]
+    problems: list[str] = []
+
+    def record(t: float) -> None:
+        k = row[0]
+        if k > n_steps:
+            return
+        data[k, 0] = t
+        for j, ident in enumerate(ids.values(), start=1):
+            if get_real(handle, ident, byref(value)):
+                data[k, j] = value.value
+            elif len(problems) < 5:
+                problems.append(f"get_real({ident.decode()}) failed at t = {t}: {EcosLib.get_last_error()}")
+        row[0] = k + 1
+
+    class Recorder(SimulationListener):
+        def post(self, info):
+            record(info.time)
+
+    t0 = _time.perf_counter()
+    sim.init()
+    record(sim.get_time())  # the initial row, after the initial exchange
+    sim.add_listener("recorder", Recorder())
+    sim.step(n_steps)
+    t_end = sim.get_time()
+    sim.terminate()
+    wall = _time.perf_counter() - t0
+    sim.free()
+    ss.free()
+    data = data[: row[0]]
+    cols = {"time": data[:, 0]} | {col: data[:, j] for j, col in enumerate(ids, start=1)}
+    done = abs(t_end - stop_time) <= 1e-9 * stop_time and not problems
+    msg = "; ".join(problems) if problems else ("" if done else f"Ecos stopped at t = {t_end}")
+    return MasterRun("Ecos", f"ecospy {package_version('ecospy')} (libecos {EcosLib.version()})", cols, done,
+                     msg, wall, {"current_time": t_end})
+
+
+# ---------------------------------------------------------------------------------------------
+# Comparison with our driver
+# ---------------------------------------------------------------------------------------------
+
+
+def on_common_times(a: dict[str, np.ndarray], b: dict[str, np.ndarray], tol: float = 1e-9):
+    """Row indices (ia, ib) of the time points ``a`` and ``b`` share (to ``tol`` s)."""
+    ta, tb = np.asarray(a["time"]), np.asarray(b["time"])
+    ib = np.searchsorted(tb, ta - tol)
+    ib = np.clip(ib, 0, len(tb) - 1)
+    ok = np.abs(tb[ib] - ta) <= tol
+    return np.nonzero(ok)[0], ib[ok]
+
+
+def compare(run: dict[str, np.ndarray], ref: dict[str, np.ndarray], signals: list[str] | None = None,
+            split: float = 2.0) -> dict[str, float]:
+    """Largest |run - ref| on their common time points, per signal group and window:
+    ``q`` (q1..q3), ``qdot``, ``I``, ``U``, each ``<group>`` over the whole run and
+    ``<group>_before``/``<group>_after`` for t < ``split`` / t >= ``split``; ``rows`` compared."""
+    ia, ib = on_common_times(run, ref)
+    t = np.asarray(run["time"])[ia]
+    out: dict[str, float] = {"rows": float(len(ia)), "t_last": float(t[-1]) if len(t) else float("nan")}
+    groups = {"q": ["q1", "q2", "q3"], "qdot": ["qdot1", "qdot2", "qdot3"], "I": ["I1", "I2", "I3"],
+              "U": ["U1", "U2", "U3"]}
+    for g, cols in groups.items():
+        cols = [c for c in cols if c in run and c in ref and (signals is None or c in signals)]
+        if not cols:
+            continue
+        d = np.max(np.abs(np.stack([np.asarray(run[c])[ia] - np.asarray(ref[c])[ib] for c in cols])), axis=0)
+        out[g] = float(d.max()) if len(d) else float("nan")
+        out[f"{g}_before"] = float(d[t < split].max()) if np.any(t < split) else 0.0
+        out[f"{g}_after"] = float(d[t >= split].max()) if np.any(t >= split) else 0.0
+    return out
+
+
+def constraints_held(cols: dict[str, np.ndarray]) -> float:
+    """max |xi| over the run (the controller's barrier coordinate; < 1 means every joint stayed
+    inside its time-varying bounds), from the ``xi1..3`` columns."""
+    return float(max(np.max(np.abs(cols[f"xi{i}"])) for i in JOINTS))
+
+
+def sign_changes(u: np.ndarray) -> int:
+    return int(np.sum(np.diff(np.sign(u)) != 0))
+
+
+# ---------------------------------------------------------------------------------------------
+# fmu-manipulation-toolbox: the container FMU, run by fmpy
+# ---------------------------------------------------------------------------------------------
+
+#: container outputs (exposed names) -> our column names. Not "plant.q[1]": fmucontainer names
+#: the locals that carry a link "<fmu>.<port>" itself and does not check an exposed name
+#: against them (a duplicate name that fmpy then refuses).
+CONTAINER_OUTPUTS = {f"plant_{n}": col for col, n in PLANT_SIGNALS.items()} | \
+                    {f"controller_{n}": col for col, n in CONTROLLER_SIGNALS.items()}
+
+
+def container_description(plant_name: str = "plant.fmu", controller_name: str = "controller.fmu") -> str:
+    """The fmucontainer CSV description of the closed loop: both FMUs, the 12 links of
+    INTERFACE.md, and every recorded signal exposed as an output named ``<unit>_<port>``."""
+    rows = ["rule;from_fmu;from_port;to_fmu;to_port", f"FMU;{plant_name};;;", f"FMU;{controller_name};;;"]
+    rows += [f"LINK;{plant_name};{o};{controller_name};{i}" for o, i in PLANT_TO_CONTROLLER]
+    rows += [f"LINK;{controller_name};{o};{plant_name};{i}" for o, i in CONTROLLER_TO_PLANT]
+    for exposed in CONTAINER_OUTPUTS:
+        unit, port = exposed.split("_", 1)
+        rows.append(f"OUTPUT;{plant_name if unit == 'plant' else controller_name};{port};;{exposed}")
+    return "\n".join(rows) + "\n"
+
+
+def build_container(plant_fmu: str | Path, controller_fmu: str | Path, out_dir: str | Path,
+                    step_size: float = 1e-4, extra_args: tuple[str, ...] = ()) -> Path:
+    """``fmucontainer -container closed_loop.csv:<step>`` in ``out_dir`` (the two FMUs are
+    copied there as plant.fmu and controller.fmu); returns closed_loop.fmu."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(plant_fmu, out / "plant.fmu")
+    shutil.copyfile(controller_fmu, out / "controller.fmu")
+    (out / "closed_loop.csv").write_text(container_description())
+    exe = Path(sys.executable).with_name("fmucontainer")
+    cmd = [str(exe) if exe.exists() else "fmucontainer", "-container", f"closed_loop.csv:{step_size!r}",
+           "-fmu-directory", str(out), "-no-auto-input", "-no-auto-output", "-no-auto-link", *extra_args]
+    p = subprocess.run(cmd, cwd=out, capture_output=True, text=True)
+    fmu = out / "closed_loop.fmu"
+    if p.returncode != 0 or not fmu.exists():
+        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}")
+    (out / "fmucontainer.log").write_text(p.stdout + p.stderr)
+    return fmu
+
+
+def run_container(container_fmu: str | Path, stop_time: float = 10.0, step_size: float = 1e-4) -> MasterRun:
+    """The container FMU in ``fmpy.simulate_fmu`` with output_interval = ``step_size`` (one
+    container DoStep per internal step)."""
+    import fmpy
+
+    t0 = _time.perf_counter()
+    try:
+        res = fmpy.simulate_fmu(str(container_fmu), stop_time=stop_time, output_interval=step_size,
+                                output=list(CONTAINER_OUTPUTS))
+        ok, msg = True, ""
+    except Exception as e:  # fmpy raises on a non-OK DoStep
+        res, ok, msg = None, False, f"{type(e).__name__}: {e}"
+    wall = _time.perf_counter() - t0
+    cols: dict[str, np.ndarray] = {}
+    if res is not None:
+        cols["time"] = np.asarray(res["time"])
+        for exposed, col in CONTAINER_OUTPUTS.items():
+            cols[col] = np.asarray(res[exposed])
+        ok = ok and abs(cols["time"][-1] - stop_time) <= 1e-9 * stop_time
+    return MasterRun("fmu-manipulation-toolbox container + fmpy",
+                     f"fmu-manipulation-toolbox {package_version('fmu-manipulation-toolbox')}, "
+                     f"fmpy {package_version('fmpy')}", cols, ok, msg, wall)
