@@ -376,3 +376,111 @@ def run_container(container_fmu: str | Path, stop_time: float = 10.0, step_size:
     return MasterRun("fmu-manipulation-toolbox container + fmpy",
                      f"fmu-manipulation-toolbox {package_version('fmu-manipulation-toolbox')}, "
                      f"fmpy {package_version('fmpy')}", cols, ok, msg, wall)
+
+
+# ---------------------------------------------------------------------------------------------
+# Our driver and fmpy.simulate_fmu, in the same MasterRun form
+# ---------------------------------------------------------------------------------------------
+
+
+def run_driver(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: float = 10.0,
+               step_size: float = 1e-4, ordering: str = "gauss-seidel") -> MasterRun:
+    from cosim.driver import run
+    from cosim.scenario import apply_set, builtin_scenario
+
+    sc = apply_set(apply_set(builtin_scenario("case1"), f"stop_time={stop_time!r}"), f"step_size={step_size!r}")
+    t0 = _time.perf_counter()
+    r = run(plant_fmu, controller_fmu, sc, ordering=ordering, progress=False)
+    return MasterRun(f"cosim driver ({ordering})", f"fmpy {package_version('fmpy')}", dict(r.columns), r.ok,
+                     r.message, _time.perf_counter() - t0)
+
+
+def run_fmpy_alone(fmu: str | Path, stop_time: float = 0.1, step_size: float = 1e-4,
+                   inputs: dict[str, np.ndarray] | None = None, time: np.ndarray | None = None) -> MasterRun:
+    """``fmpy.simulate_fmu`` on one FMU (output_interval = ``step_size``); ``inputs`` maps input
+    names to samples at ``time`` (fmpy applies them at each communication point)."""
+    import fmpy
+
+    signals = None
+    if inputs:
+        dtype = [("time", np.float64)] + [(n, np.float64) for n in inputs]
+        signals = np.zeros(len(time), dtype=dtype)
+        signals["time"] = time
+        for n, v in inputs.items():
+            signals[n] = v
+    ident = _fmu_identifier(Path(fmu))
+    outputs = list(PLANT_SIGNALS.values()) if ident == "fmu_plant" else list(CONTROLLER_SIGNALS.values())
+    names = dict(PLANT_SIGNALS) | dict(CONTROLLER_SIGNALS)
+    t0 = _time.perf_counter()
+    try:
+        res = fmpy.simulate_fmu(str(fmu), stop_time=stop_time, output_interval=step_size, input=signals,
+                                output=outputs)
+        ok, msg = True, ""
+    except Exception as e:
+        res, ok, msg = None, False, f"{type(e).__name__}: {e}"
+    wall = _time.perf_counter() - t0
+    cols: dict[str, np.ndarray] = {}
+    if res is not None:
+        cols["time"] = np.asarray(res["time"])
+        for col, n in names.items():
+            if n in res.dtype.names and n in outputs:
+                cols[col] = np.asarray(res[n])
+        ok = abs(cols["time"][-1] - stop_time) <= 1e-9
+    return MasterRun(f"fmpy.simulate_fmu ({ident} alone)", f"fmpy {package_version('fmpy')}", cols, ok, msg, wall)
+
+
+# ---------------------------------------------------------------------------------------------
+# Which statuses a master honours: inject one with the tracing shim
+# ---------------------------------------------------------------------------------------------
+
+STATUS_NAMES = {1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal"}
+
+
+@dataclass
+class StatusProbe:
+    master: str
+    status: int
+    stopped: bool  # the master stopped stepping at the injected status (no DoStep after it)
+    reported: bool  # the master told its caller (exception, failure result)
+    dosteps_after: int  # DoStep calls that got the injected status (1: stopped at once)
+    message: str
+
+
+def status_probe(master: str, plant_fmu: str | Path, controller_fmu: str | Path, status: int, work: Path,
+                 at: float = 0.005, stop_time: float = 0.01) -> StatusProbe:
+    """Run ``master`` (driver, libcosim, ecos, container, fmpy) on traced copies of the FMUs,
+    the plant's fmi2DoStep returning ``status`` from t >= ``at`` on (without being called);
+    read from the trace how many DoSteps the master made after that."""
+    work = Path(work)
+    work.mkdir(parents=True, exist_ok=True)
+    tp, tc = traced_fmu(plant_fmu, work / "traced"), traced_fmu(controller_fmu, work / "traced")
+    trace = work / f"trace_{master}_{status}.txt"
+    trace.unlink(missing_ok=True)
+    old = {k: os.environ.get(k) for k in ("FMU_TRACE", "FMU_INJECT", "FMU_TRACE_MAX")}
+    os.environ.update(FMU_TRACE=str(trace), FMU_INJECT=f"fmu_plant:DoStep:{at!r}:{status}", FMU_TRACE_MAX="0")
+    try:
+        try:
+            if master == "driver":
+                r = run_driver(tp, tc, stop_time)
+            elif master == "libcosim":
+                r = run_libcosim(tp, tc, stop_time)
+            elif master == "ecos":
+                r = run_ecos(tp, tc, stop_time)
+            elif master == "container":
+                r = run_container(build_container(tp, tc, work / f"container_{status}"), stop_time)
+            elif master == "fmpy":
+                r = run_fmpy_alone(tp, stop_time)
+            else:
+                raise ValueError(master)
+            reported, msg = not r.completed, r.message
+        except Exception as e:  # a master that raises has reported it
+            reported, msg = True, f"{type(e).__name__}: {e}"
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    summary = [row for row in read_trace(trace) if row.get("fn") == "Summary" and row.get("model") == "fmu_plant"]
+    injected = sum(int(row["injected_calls"]) for row in summary)
+    return StatusProbe(master, status, injected <= 1, reported, injected, msg[:300])

@@ -87,6 +87,22 @@ impl Api {
         }
     }
 
+    /// Safe entry for callers outside this crate (the system tests), which keep no `unsafe`
+    /// of their own: loads a binary that `cargo fmu` packaged from this workspace, checking
+    /// first that it exports `fmi2GetVersion` and answers "2.0".
+    pub fn load_workspace_fmu(path: impl AsRef<OsStr>) -> Result<Api, String> {
+        // SAFETY: the system tests pass only the binaries `cargo fmu` built from this
+        // workspace's cdylibs, which export the FMI 2.0 functions with their C signatures
+        // (checked at compile time by `export_fmu!`).
+        let api = unsafe { Api::load(path) }?;
+        // SAFETY: fmi2GetVersion takes no arguments and returns a static C string.
+        let version = unsafe { std::ffi::CStr::from_ptr((api.get_version)()) };
+        if version.to_bytes() != b"2.0" {
+            return Err(format!("fmi2GetVersion returned {version:?}, not \"2.0\""));
+        }
+        Ok(api)
+    }
+
     /// Loads an FMU binary (`binaries/linux64/<id>.so`, or any cdylib exporting the FMI 2.0
     /// symbols) with `dlopen` (local symbols, so several FMUs load side by side).
     ///

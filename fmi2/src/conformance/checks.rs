@@ -1935,7 +1935,9 @@ pub fn failed_computation_enters_error_state(subject: &Subject) -> Result<(), St
     };
     let mut session = Session::in_state(subject, State::StepComplete)?;
     session.run(3, 0)?;
-    let reals = subject.vrs(BaseType::Real, |_| true);
+    // The provoker may set inputs (that is how a master drives a unit out of its range): the
+    // values kept are every Real but the inputs.
+    let reals = subject.vrs(BaseType::Real, |v| v.causality != Causality::Input);
     let good = session
         .get_reals(&reals)
         .map_err(|s| format!("fmi2GetReal: {}", s.name()))?;
