@@ -1,1 +1,356 @@
-fn main() {}
+//! Criterion micro-benchmarks (`cargo bench -p fmu_benches`; CI runs `-- --test`, one pass of
+//! each). Every FMU figure goes through the C ABI of the packaged `target/fmu/*.fmu` (its `.so`
+//! loaded with libloading, `fmu_benches::fmi`), replaying case 1 from the monolithic loop so that
+//! a unit sees exactly the states and inputs of the closed loop:
+//!
+//! - `controller/output_evaluation`: fmi2SetReal(q, qd, I) + fmi2GetReal(U), the direct
+//!   feedthrough evaluation at t_k;
+//! - `controller/eval+do_step`: the same plus fmi2DoStep(t_k, h): the controller's whole cost
+//!   per communication step (target ≤ 1 µs);
+//! - `plant/do_step/h=1e-4` and `h=1e-3`: fmi2SetReal(U) + fmi2DoStep (target ≤ 2 µs at 1e-4);
+//!   `plant/set_real_U` alone, to subtract;
+//! - `closed_loop/sampled_step`: one step of the monolithic loop
+//!   (`system_tests::closed_loop::sampled_step`), the floor;
+//! - `pure/*`: `plant_model::step` and `controller_model::evaluate` called directly.
+//!
+//! Without the packaged FMUs (`cargo fmu` not run) the FMU groups are skipped with a message.
+
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use controller_model::fmu::ControllerFmu;
+use controller_model::{advance_adaptation, evaluate, reference_in_use, Measurement};
+use criterion::{criterion_group, criterion_main, Criterion};
+use fmu_benches::fmi::{Fmu, Instance};
+use fmu_benches::{measured, packaged_fmu, per_joint, Replay};
+use nalgebra::Vector3;
+use plant_model::fmu::PlantFmu;
+use plant_model::{PlantInputs, PlantState};
+use system_tests::closed_loop::{sampled_step, ClosedLoopSetup};
+use system_tests::scenario::Scenario;
+
+/// Simulated time replayed (then the instance restarts at t = 0, untimed): the whole of case 1.
+const REPLAY_SECONDS: f64 = 10.0;
+
+fn replay() -> Replay {
+    Replay::case1(REPLAY_SECONDS).unwrap_or_else(|e| panic!("monolithic loop: {e}"))
+}
+
+fn fmu(id: &str) -> Option<PathBuf> {
+    match packaged_fmu(id) {
+        Ok(path) => Some(path),
+        Err(message) => {
+            eprintln!("fmu_calls: skipping the {id} benchmarks: {message}");
+            None
+        }
+    }
+}
+
+fn initialized<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
+    let mut instance = fmu.instantiate(name).unwrap_or_else(|e| panic!("{e}"));
+    instance
+        .enter_initialization(REPLAY_SECONDS + 1.0)
+        .and_then(|()| instance.exit_initialization())
+        .unwrap_or_else(|e| panic!("{e}"));
+    instance
+}
+
+/// A plant instance started at t_k from the closed loop's state x(t_k) (q0, qd0, I0).
+fn plant_at<'a>(fmu: &'a Fmu, replay: &Replay, k: usize) -> Instance<'a> {
+    let mut instance = fmu.instantiate("plant").unwrap_or_else(|e| panic!("{e}"));
+    let names = ["q0", "qd0", "I0"].iter().flat_map(|b| per_joint(b));
+    instance
+        .enter_initialization_at(k as f64 * replay.h, REPLAY_SECONDS + 1.0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    for (name, value) in names.zip(replay.x[k]) {
+        instance
+            .set_by_name(&name, value)
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
+    instance
+        .exit_initialization()
+        .unwrap_or_else(|e| panic!("{e}"));
+    instance
+}
+
+/// A replaying instance: `k` is the next step. At the end of the replay it starts over with a
+/// fresh instance at t = 0; with `segment` > 0 (plant only) it restarts every `segment` steps
+/// from the closed loop's state there. Restarts are outside the timed part.
+struct Cursor<'a> {
+    fmu: &'a Fmu,
+    name: &'static str,
+    instance: Instance<'a>,
+    k: usize,
+    end: usize,
+    stride: usize,
+    segment: usize,
+    segment_end: usize,
+}
+
+impl<'a> Cursor<'a> {
+    fn new(fmu: &'a Fmu, name: &'static str, end: usize, stride: usize) -> Self {
+        Cursor {
+            fmu,
+            name,
+            instance: initialized(fmu, name),
+            k: 0,
+            end,
+            stride,
+            segment: 0,
+            segment_end: end,
+        }
+    }
+
+    /// Restarts when the replay (or the segment) is used up.
+    fn wrap(&mut self, replay: &Replay) {
+        if self.k + self.stride > self.end {
+            self.instance = initialized(self.fmu, self.name);
+            self.k = 0;
+            self.segment_end = if self.segment > 0 {
+                self.segment
+            } else {
+                self.end
+            };
+        } else if self.k + self.stride > self.segment_end {
+            self.instance = plant_at(self.fmu, replay, self.k);
+            self.segment_end = (self.k + self.segment).min(self.end);
+        }
+    }
+
+    /// Steps left before the next restart.
+    fn left(&self) -> usize {
+        (self.segment_end.min(self.end) - self.k) / self.stride
+    }
+}
+
+fn controller_benches(c: &mut Criterion, replay: &Replay) {
+    let Some(path) = fmu("fmu_controller") else {
+        return;
+    };
+    let fmu = Fmu::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let inputs = fmu.reals(&measured()).unwrap_or_else(|e| panic!("{e}"));
+    let u_vr = fmu.reals(&per_joint("U")).unwrap_or_else(|e| panic!("{e}"));
+    let h = replay.h;
+    let end = replay.steps();
+    let mut group = c.benchmark_group("controller");
+
+    // Output evaluation at t_k along the closed loop: SetReal marks the outputs stale, GetReal
+    // recomputes them. The fmi2DoStep that moves to t_k+1 is outside the timed part (each
+    // evaluation is timed on its own: ~20 ns of clock reads included).
+    let mut cursor = Cursor::new(&fmu, "controller", end, 1);
+    let mut u = [0.0; 3];
+    group.bench_function("output_evaluation", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            for _ in 0..iters {
+                cursor.wrap(replay);
+                let k = cursor.k;
+                let inst = &mut cursor.instance;
+                let started = Instant::now();
+                inst.set_real(&inputs, &replay.x[k])
+                    .unwrap_or_else(|e| panic!("{e}"));
+                inst.get_real(&u_vr, &mut u)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                elapsed += started.elapsed();
+                inst.do_step(k as f64 * h, h)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                cursor.k += 1;
+            }
+            black_box(&u);
+            elapsed
+        })
+    });
+
+    // The controller's whole communication step: evaluation, then fmi2DoStep (adaptation).
+    let mut cursor = Cursor::new(&fmu, "controller", end, 1);
+    group.bench_function("eval+do_step", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut left = iters;
+            while left > 0 {
+                cursor.wrap(replay);
+                let chunk = left.min(cursor.left() as u64) as usize;
+                let start = cursor.k;
+                let inst = &mut cursor.instance;
+                let started = Instant::now();
+                for k in start..start + chunk {
+                    inst.set_real(&inputs, &replay.x[k])
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    inst.get_real(&u_vr, &mut u)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    inst.do_step(k as f64 * h, h)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                }
+                elapsed += started.elapsed();
+                black_box(&u);
+                cursor.k += chunk;
+                left -= chunk as u64;
+            }
+            elapsed
+        })
+    });
+    group.finish();
+}
+
+fn plant_benches(c: &mut Criterion, replay: &Replay) {
+    let Some(path) = fmu("fmu_plant") else {
+        return;
+    };
+    let fmu = Fmu::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let u_vr = fmu.reals(&per_joint("U")).unwrap_or_else(|e| panic!("{e}"));
+    let end = replay.steps();
+    let mut group = c.benchmark_group("plant");
+
+    let mut cursor = Cursor::new(&fmu, "plant", end, 1);
+    group.bench_function("set_real_U", |b| {
+        b.iter(|| {
+            cursor
+                .instance
+                .set_real(&u_vr, black_box(&replay.u[0]))
+                .unwrap_or_else(|e| panic!("{e}"))
+        })
+    });
+
+    // h = 1e-4: U replayed step by step, the states are the closed loop's. h = 1e-3: U of every
+    // tenth step held over 1e-3 s (open loop between samples: the closed loop itself leaves the
+    // constraints at h = 1e-3), restarted from the closed loop's state every 0.1 s so that the
+    // states stay near case 1's.
+    for (label, stride, segment) in [("do_step/h=1e-4", 1usize, 0), ("do_step/h=1e-3", 10, 1000)] {
+        let h = replay.h * stride as f64;
+        let mut cursor = Cursor::new(&fmu, "plant", end, stride);
+        cursor.segment = segment;
+        cursor.segment_end = if segment > 0 { segment } else { end };
+        group.bench_function(label, |b| {
+            b.iter_custom(|iters| {
+                let mut elapsed = Duration::ZERO;
+                let mut left = iters;
+                while left > 0 {
+                    cursor.wrap(replay);
+                    let chunk = left.min(cursor.left() as u64) as usize;
+                    let start = cursor.k;
+                    let inst = &mut cursor.instance;
+                    let started = Instant::now();
+                    for j in 0..chunk {
+                        let k = start + j * stride;
+                        inst.set_real(&u_vr, &replay.u[k])
+                            .unwrap_or_else(|e| panic!("{e}"));
+                        inst.do_step(k as f64 * replay.h, h)
+                            .unwrap_or_else(|e| panic!("{e}"));
+                    }
+                    elapsed += started.elapsed();
+                    cursor.k += chunk * stride;
+                    left -= chunk as u64;
+                }
+                elapsed
+            })
+        });
+    }
+    group.finish();
+}
+
+fn state_of(x: &[f64; 9]) -> PlantState {
+    PlantState {
+        q: Vector3::new(x[0], x[1], x[2]),
+        qd: Vector3::new(x[3], x[4], x[5]),
+        i: Vector3::new(x[6], x[7], x[8]),
+    }
+}
+
+fn pure_benches(c: &mut Criterion, replay: &Replay) {
+    let plant = PlantFmu::default();
+    let controller = ControllerFmu::default();
+    let end = replay.steps();
+    let mut group = c.benchmark_group("pure");
+    for (label, stride) in [
+        ("plant_model::step/h=1e-4", 1usize),
+        ("plant_model::step/h=1e-3", 10),
+    ] {
+        let h = replay.h * stride as f64;
+        let mut k = 0;
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                if k + stride > end {
+                    k = 0;
+                }
+                let inputs = PlantInputs {
+                    u: Vector3::from(replay.u[k]),
+                    f_ext: Vector3::zeros(),
+                };
+                let next = plant_model::step(
+                    &plant.params,
+                    k as f64 * replay.h,
+                    h,
+                    &state_of(&replay.x[k]),
+                    &inputs,
+                );
+                k += stride;
+                black_box(next)
+            })
+        });
+    }
+    // evaluate + advance_adaptation along the closed loop's measurements (the adaptive state
+    // is the controller's own, as in the FMU).
+    let params = controller.params;
+    let mut adaptive = controller_model::AdaptiveState::initial(&params);
+    let mut k = 0;
+    group.bench_function("controller_model::evaluate+advance_adaptation", |b| {
+        b.iter(|| {
+            if k >= end {
+                k = 0;
+                adaptive = controller_model::AdaptiveState::initial(&params);
+            }
+            let t = k as f64 * replay.h;
+            let x = &replay.x[k];
+            let m = Measurement {
+                q: Vector3::new(x[0], x[1], x[2]),
+                qd: Vector3::new(x[3], x[4], x[5]),
+                i: Vector3::new(x[6], x[7], x[8]),
+            };
+            let reference = reference_in_use(&params, t, &controller.external);
+            let out =
+                evaluate(&params, &adaptive, &m, &reference, t).unwrap_or_else(|v| panic!("{v}"));
+            adaptive = advance_adaptation(&params, &adaptive, &out, replay.h);
+            k += 1;
+            black_box(out.u_sat)
+        })
+    });
+    group.finish();
+
+    // One step of the monolithic sampled loop, chained along case 1.
+    let scenario = Scenario::builtin("case1").unwrap_or_else(|e| panic!("{e}"));
+    let setup = ClosedLoopSetup::from_scenario(&scenario).unwrap_or_else(|e| panic!("{e}"));
+    let mut group = c.benchmark_group("closed_loop");
+    let mut plant_state = setup.plant.state;
+    let mut adaptive = setup.controller.adaptive;
+    let mut k = 0usize;
+    group.bench_function("sampled_step", |b| {
+        b.iter(|| {
+            if k >= end {
+                k = 0;
+                plant_state = setup.plant.state;
+                adaptive = setup.controller.adaptive;
+            }
+            let out = sampled_step(
+                &setup,
+                k as f64 * setup.step_size,
+                &mut plant_state,
+                &mut adaptive,
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
+            k += 1;
+            black_box(out.u_sat)
+        })
+    });
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    let replay = replay();
+    controller_benches(c, &replay);
+    plant_benches(c, &replay);
+    pure_benches(c, &replay);
+}
+
+criterion_group!(fmu_calls, benches);
+criterion_main!(fmu_calls);

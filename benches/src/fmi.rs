@@ -386,9 +386,16 @@ impl Instance<'_> {
     /// fmi2SetupExperiment (no tolerance, start 0, the given stop time), then
     /// fmi2EnterInitializationMode.
     pub fn enter_initialization(&mut self, stop_time: f64) -> Result<(), String> {
+        self.enter_initialization_at(0.0, stop_time)
+    }
+
+    /// fmi2SetupExperiment (no tolerance, the given start and stop time), then
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_at(&mut self, start: f64, stop_time: f64) -> Result<(), String> {
         // SAFETY: a live component of this library.
-        let status =
-            unsafe { (self.functions.setup_experiment)(self.component, 0, 0.0, 0.0, 1, stop_time) };
+        let status = unsafe {
+            (self.functions.setup_experiment)(self.component, 0, 0.0, start, 1, stop_time)
+        };
         self.check("fmi2SetupExperiment", status)?;
         // SAFETY: as above.
         let status = unsafe { (self.functions.enter_initialization_mode)(self.component) };
