@@ -252,3 +252,43 @@ fn a_too_large_step_stops_with_the_controller_constraint_message() {
     let last = *cosim.time.last().expect("some steps recorded");
     assert!((0.4..0.7).contains(&last), "stopped at {last}");
 }
+
+#[test]
+fn controller_fmu_at_t0_of_case1_reproduces_the_golden_first_row() {
+    // The golden file carries 11 significant digits: 1e-9 relative is 100 times its rounding.
+    let (_, controller) = units();
+    let golden = Golden::load("case1_cosim_h1e-4.csv.gz").expect("golden");
+    assert_eq!(golden.column("time")[0], 0.0);
+    let mut instance = controller.instantiate("controller").expect("instantiate");
+    instance
+        .setup_experiment(None, 0.0, Some(10.0))
+        .expect("setup");
+    instance.enter_initialization_mode().expect("enter");
+    instance.exit_initialization_mode().expect("exit");
+    let measured: Vec<String> = ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect();
+    let inputs = controller.real_references(&measured).expect("inputs");
+    let case1_state = [-1.8, 0.8, -0.6, 0.0, 0.0, 0.0, 0.1, 0.1, 0.1];
+    instance
+        .set_real(&inputs, &case1_state)
+        .expect("set inputs");
+    for (base, column) in [("U", "U"), ("T_d", "T_d"), ("u", "u")] {
+        let refs = controller
+            .real_references(&per_joint(base))
+            .expect("outputs");
+        let mut values = [0.0; 3];
+        instance.get_real(&refs, &mut values).expect("get outputs");
+        for (i, value) in values.iter().enumerate() {
+            let want = golden.column(&format!("{column}{}", i + 1))[0];
+            let relative = (value - want).abs() / want.abs().max(1e-300);
+            println!(
+                "{base}[{}] = {value:.12e}, golden {want:.12e}, relative {relative:e}",
+                i + 1
+            );
+            assert!(
+                relative <= 1e-9,
+                "{base}[{}]: {value} vs golden {want}",
+                i + 1
+            );
+        }
+    }
+}
