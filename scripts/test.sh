@@ -35,7 +35,7 @@ pytest_step() {
 bash scripts/setup.sh || { echo "=== test.sh: setup FAILED"; exit 1; }
 
 step "package" cargo fmu
-step "cargo test" cargo test --workspace --release
+step "cargo test" cargo test --workspace --profile test-opt
 step "clippy" cargo clippy --workspace --all-targets -- -D warnings
 step "rustfmt" cargo fmt --all --check
 step "pytest" pytest_step

@@ -4,7 +4,7 @@ must agree to 1e-6 in q at every recorded point (measured: a few 1e-16).
 
 The reference is the Rust loop's own CSV::
 
-    cargo run --release -p system_tests --bin closed_loop -- \
+    cargo run --profile test-opt -p system_tests --bin closed_loop -- \
         --scenario scenarios/case1.toml --mode sampled --record-every 10 --out FILE
 """
 
@@ -35,7 +35,7 @@ def rust_sampled(tmp_path_factory) -> dict[str, np.ndarray]:
         pytest.fail("cargo is needed to run the Rust sampled loop")
     out = tmp_path_factory.mktemp("numba") / "case1_sampled.csv"
     subprocess.run(
-        [cargo, "run", "--release", "--quiet", "-p", "system_tests", "--bin", "closed_loop", "--",
+        [cargo, "run", "--profile", "test-opt", "--quiet", "-p", "system_tests", "--bin", "closed_loop", "--",
          "--scenario", "scenarios/case1.toml", "--mode", "sampled",
          "--record-every", str(RECORD_EVERY), "--out", str(out)],
         cwd=REPO, check=True,
