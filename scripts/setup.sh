@@ -2,8 +2,12 @@
 # Idempotent set-up of this project on a Debian machine (run as root, or with sudo at hand):
 #   - libclang-dev, which fmi-sys needs to generate its FMI bindings with bindgen, and a C
 #     compiler (fmi-sys compiles a small C file); installed only when missing;
-#   - the Python environment .venv (Python >= 3.11) with the pinned requirements.txt; pip runs
-#     only when requirements.txt changed since the last successful install.
+#   - the Python environment .venv (Python >= 3.11) with the pinned requirements.txt (and
+#     requirements-bench.txt, requirements-interop.txt); pip runs only when a file changed since
+#     its last successful install;
+#   - libtbb12 and the run bit on ecospy's bundled binaries (the Ecos master of the interop tests);
+#     cargo-zigbuild + ziglang (requirements-interop.txt), with which `cargo fmu` builds the
+#     shipped .so for glibc 2.17.
 # The Rust toolchain (cargo, rustc, clippy, rustfmt) is expected on the machine already.
 # Override the interpreter with PYTHON=/path/to/python3.
 set -euo pipefail
@@ -32,6 +36,7 @@ if command -v dpkg-query >/dev/null 2>&1; then
     installed libclang-dev || missing+=(libclang-dev)
     command -v cc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
     command -v nm >/dev/null 2>&1 || missing+=(binutils)   # cargo fmu checks the export list
+    installed libtbb12 || missing+=(libtbb12)             # ecospy's libecosc.so (interop tests)
 else
     say "not a Debian system: make sure libclang and a C compiler are installed"
 fi
@@ -85,3 +90,19 @@ if [ "$(cat "$bench_stamp" 2>/dev/null)" != "$bench_wanted" ]; then
 else
     say ".venv is up to date with requirements-bench.txt"
 fi
+
+# The interoperability masters and checkers (libcosimpy, ecospy, fmu-manipulation-toolbox) and
+# cargo-zigbuild + ziglang, with which `cargo fmu` builds the .so for glibc 2.17 (docs/masters.md).
+interop_stamp=.venv/.requirements-interop.sha256
+interop_wanted="$(sha256sum requirements-interop.txt | cut -d' ' -f1)"
+if [ "$(cat "$interop_stamp" 2>/dev/null)" != "$interop_wanted" ]; then
+    say "installing requirements-interop.txt into .venv"
+    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-interop.txt
+    echo "$interop_wanted" > "$interop_stamp"
+else
+    say ".venv is up to date with requirements-interop.txt"
+fi
+# ecospy's wheel ships its executables without the run bit.
+for exe in .venv/lib/python3*/site-packages/ecospy/binaries/ecos .venv/lib/python3*/site-packages/ecospy/binaries/proxyfmu; do
+    if [ -f "$exe" ] && [ ! -x "$exe" ]; then chmod +x "$exe"; fi
+done

@@ -8,11 +8,14 @@
  *   FMU_TRACE=<file>        append one line per call to <file> (time, instance, function, args,
  *                           status). At most FMU_TRACE_MAX lines per instance (default 400),
  *                           then only the DoStep count and the last calls' summary at FreeInstance.
- *   FMU_INJECT=<id>:<function>:<t>:<status>
- *                           from the first <function> (DoStep, GetReal or SetReal) call of an instance of
- *                           model <id> at time >= <t> on, return <status> (1 Warning, 2 Discard,
- *                           3 Error, 4 Fatal) without forwarding the call. DoStep's time is its
+ *   FMU_INJECT=<id>:<function>:<t>:<status>[:<count>]
+ *                           from the first <function> (DoStep, GetReal or SetReal) call of an
+ *                           instance of model <id> at time >= <t> on, return <status> (1 Warning,
+ *                           2 Discard, 3 Error, 4 Fatal) without forwarding the call, for at most
+ *                           <count> calls (default: every call from then on). DoStep's time is its
  *                           currentCommunicationPoint; GetReal/SetReal use the last DoStep's end.
+ *                           The Summary line at FreeInstance counts the injected calls and every
+ *                           <function> call made from the injection on (calls_after).
  *
  * Every line starts with "TRACE ", then key=value pairs, so the Python side parses them simply.
  */
@@ -38,6 +41,7 @@ static int env_read;
 static char inject_fn[32];
 static double inject_t = 1e300;
 static int inject_status = -1;
+static long inject_count = -1;
 
 #define MAX_INST 64
 static struct {
@@ -48,6 +52,7 @@ static struct {
     double t; /* end of the last accepted DoStep (start time before) */
     int injected;
     long injected_calls;
+    long calls_after;
 } inst[MAX_INST];
 
 static void read_env(void) {
@@ -58,6 +63,7 @@ static void read_env(void) {
     inject_fn[0] = 0;
     inject_t = 1e300;
     inject_status = -1;
+    inject_count = -1;
     const char *p = getenv("FMU_TRACE");
     if (p && *p) trace_file = fopen(p, "a");
     const char *m = getenv("FMU_TRACE_MAX");
@@ -67,10 +73,12 @@ static void read_env(void) {
         char id[64], fn[32];
         double t;
         int st;
-        if (sscanf(inj, "%63[^:]:%31[^:]:%lf:%d", id, fn, &t, &st) == 4 && strcmp(id, MODEL_ID) == 0) {
+        long count = -1;
+        if (sscanf(inj, "%63[^:]:%31[^:]:%lf:%d:%ld", id, fn, &t, &st, &count) >= 4 && strcmp(id, MODEL_ID) == 0) {
             strcpy(inject_fn, fn);
             inject_t = t;
             inject_status = st;
+            inject_count = count;
         }
     }
 }
@@ -125,8 +133,11 @@ static int injecting(fmi2Component c, const char *fn, double t) {
     int s = slot_of(c);
     if (s < 0) return 0;
     if (!inst[s].injected && t >= inject_t - 1e-12) inst[s].injected = 1;
-    if (inst[s].injected) inst[s].injected_calls++;
-    return inst[s].injected;
+    if (!inst[s].injected) return 0;
+    inst[s].calls_after++;
+    if (inject_count >= 0 && inst[s].injected_calls >= inject_count) return 0;
+    inst[s].injected_calls++;
+    return 1;
 }
 
 static void vals(char *buf, size_t n, const fmi2ValueReference vr[], size_t nvr, const fmi2Real v[]) {
@@ -170,8 +181,8 @@ void fmi2FreeInstance(fmi2Component c) {
     /* the summary line is always written, whatever FMU_TRACE_MAX says */
     if (trace_file && s >= 0) {
         pthread_mutex_lock(&lock);
-        fprintf(trace_file, "TRACE model=%s inst=%s fn=Summary dosteps=%ld t=%.17g injected_calls=%ld\n",
-                MODEL_ID, inst[s].name, inst[s].dosteps, inst[s].t, inst[s].injected_calls);
+        fprintf(trace_file, "TRACE model=%s inst=%s fn=Summary dosteps=%ld t=%.17g injected_calls=%ld calls_after=%ld\n",
+                MODEL_ID, inst[s].name, inst[s].dosteps, inst[s].t, inst[s].injected_calls, inst[s].calls_after);
         fflush(trace_file);
         inst[s].c = NULL;
         pthread_mutex_unlock(&lock);

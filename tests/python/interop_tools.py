@@ -440,47 +440,184 @@ STATUS_NAMES = {1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal"}
 class StatusProbe:
     master: str
     status: int
-    stopped: bool  # the master stopped stepping at the injected status (no DoStep after it)
-    reported: bool  # the master told its caller (exception, failure result)
-    dosteps_after: int  # DoStep calls that got the injected status (1: stopped at once)
+    reported: bool  # the master told its caller (exception or failed result)
+    completed: bool  # the master ran to its stop time
+    calls_after: int  # plant DoStep calls from the first injected one on
+    retried_same_step: int  # of those, calls with the same communication point as the injected one
+    advanced: bool  # the master went on to a later communication point after the injected status
     message: str
+
+    @property
+    def behaviour(self) -> str:
+        if self.calls_after == 0:
+            return "not reached"
+        if not self.advanced and self.retried_same_step <= 1:
+            return "stops" + ("" if self.reported else " (silently)")
+        if not self.advanced:
+            return f"retries the same step ({self.retried_same_step} calls)" + ("" if self.reported else ", no report")
+        if self.retried_same_step > 1:
+            return f"retries the same step ({self.retried_same_step} calls), then goes on"
+        return "ignores it: steps on" + (" and reports at the end" if self.reported else "")
+
+
+PROBE_TIMEOUT = 120.0
+INJECT_COUNT = 5  # injected calls before the shim forwards again (a master that retries ends)
 
 
 def status_probe(master: str, plant_fmu: str | Path, controller_fmu: str | Path, status: int, work: Path,
                  at: float = 0.005, stop_time: float = 0.01) -> StatusProbe:
-    """Run ``master`` (driver, libcosim, ecos, container, fmpy) on traced copies of the FMUs,
-    the plant's fmi2DoStep returning ``status`` from t >= ``at`` on (without being called);
-    read from the trace how many DoSteps the master made after that."""
+    """Run ``master`` (driver, libcosim, ecos, container, fmpy) in a child process on traced
+    copies of the FMUs, the plant's fmi2DoStep returning ``status`` without being called for
+    the first ``INJECT_COUNT`` calls from t >= ``at`` on; classify from the trace what the
+    master did next (stop, retry the same step, or step on)."""
+    import json
+
     work = Path(work)
     work.mkdir(parents=True, exist_ok=True)
-    tp, tc = traced_fmu(plant_fmu, work / "traced"), traced_fmu(controller_fmu, work / "traced")
     trace = work / f"trace_{master}_{status}.txt"
     trace.unlink(missing_ok=True)
-    old = {k: os.environ.get(k) for k in ("FMU_TRACE", "FMU_INJECT", "FMU_TRACE_MAX")}
-    os.environ.update(FMU_TRACE=str(trace), FMU_INJECT=f"fmu_plant:DoStep:{at!r}:{status}", FMU_TRACE_MAX="0")
+    env = dict(os.environ, FMU_TRACE=str(trace), FMU_INJECT=f"fmu_plant:DoStep:{at!r}:{status}:{INJECT_COUNT}",
+               FMU_TRACE_MAX="1000000")
+    code = ("import json, sys; sys.path.insert(0, %r); import interop_tools as t; "
+            "print('RESULT ' + json.dumps(t._probe_child(*sys.argv[1:])))") % str(HERE)
     try:
-        try:
-            if master == "driver":
-                r = run_driver(tp, tc, stop_time)
-            elif master == "libcosim":
-                r = run_libcosim(tp, tc, stop_time)
-            elif master == "ecos":
-                r = run_ecos(tp, tc, stop_time)
-            elif master == "container":
-                r = run_container(build_container(tp, tc, work / f"container_{status}"), stop_time)
-            elif master == "fmpy":
-                r = run_fmpy_alone(tp, stop_time)
-            else:
-                raise ValueError(master)
-            reported, msg = not r.completed, r.message
-        except Exception as e:  # a master that raises has reported it
-            reported, msg = True, f"{type(e).__name__}: {e}"
+        p = subprocess.run([sys.executable, "-c", code, master, str(plant_fmu), str(controller_fmu), str(work),
+                            str(status), repr(stop_time)], env=env, capture_output=True, text=True,
+                           timeout=PROBE_TIMEOUT, cwd=work)
+        lines = [ln for ln in p.stdout.splitlines() if ln.startswith("RESULT ")]
+        if lines:
+            child = json.loads(lines[-1][7:])
+        else:
+            child = {"reported": True, "completed": False,
+                     "message": f"child exited {p.returncode}: {(p.stderr or p.stdout)[-300:]}"}
+    except subprocess.TimeoutExpired:
+        child = {"reported": False, "completed": False, "message": f"hung: no end after {PROBE_TIMEOUT:g} s"}
+    rows = [r for r in read_trace(trace) if r.get("model") == "fmu_plant" and r.get("fn") == "DoStep"]
+    first = next((i for i, r in enumerate(rows) if "injected" in r), None)
+    after = rows[first:] if first is not None else []
+    t_inj = float(after[0]["t"]) if after else float("nan")
+    same = sum(1 for r in after if abs(float(r["t"]) - t_inj) <= 1e-12)
+    advanced = any(float(r["t"]) > t_inj + 1e-12 for r in after)
+    return StatusProbe(master, status, bool(child["reported"]), bool(child["completed"]), len(after), same,
+                       advanced, str(child["message"])[:300])
+
+
+def _probe_child(master: str, plant: str, ctrl: str, work: str, status: str, stop: str) -> dict:
+    stop_time = float(stop)
+    work_dir = Path(work)
+    tp, tc = traced_fmu(plant, work_dir / "traced"), traced_fmu(ctrl, work_dir / "traced")
+    try:
+        if master == "driver":
+            r = run_driver(tp, tc, stop_time)
+        elif master == "libcosim":
+            r = run_libcosim(tp, tc, stop_time)
+        elif master == "ecos":
+            r = run_ecos(tp, tc, stop_time)
+        elif master == "container":
+            r = run_container(build_container(tp, tc, work_dir / f"container_{status}"), stop_time)
+        elif master == "fmpy":
+            r = run_fmpy_alone(tp, stop_time)
+        else:
+            raise ValueError(master)
+        return {"reported": not r.completed, "completed": r.completed, "message": r.message}
+    except Exception as e:  # a master that raises has reported it
+        return {"reported": True, "completed": False, "message": f"{type(e).__name__}: {e}"}
+
+
+# ---------------------------------------------------------------------------------------------
+# SSP: fmpy.ssp, and a reference loop with its start
+# ---------------------------------------------------------------------------------------------
+
+
+def run_fmpy_ssp(ssp: str | Path, stop_time: float = 10.0, step_size: float = 1e-4) -> MasterRun:
+    """``fmpy.ssp.simulation.simulate_ssp`` with an explicit step (its default, stop/100, fails
+    at once). Its row labelled t holds the values *after* the step from t (outputs read after
+    DoStep, then the connections applied), so the rows are relabelled t + h here."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    t0 = _time.perf_counter()
+    try:
+        res = simulate_ssp(str(ssp), stop_time=stop_time, step_size=step_size)
+        ok, msg = True, ""
+    except Exception as e:
+        res, ok, msg = None, False, f"{type(e).__name__}: {e}"
+    wall = _time.perf_counter() - t0
+    cols: dict[str, np.ndarray] = {}
+    if res is not None:
+        cols["time"] = np.asarray(res["time"]) + step_size
+        for col, n in PLANT_SIGNALS.items():
+            cols[col] = np.asarray(res[f"plant.{n}"])
+        for col, n in CONTROLLER_SIGNALS.items():
+            cols[col] = np.asarray(res[f"controller.{n}"])
+        ok = cols["time"][-1] >= stop_time - 1e-9
+    return MasterRun("fmpy.ssp", f"fmpy {package_version('fmpy')}", cols, ok, msg, wall,
+                     {"rows": 0 if res is None else len(res)})
+
+
+def run_reference_jacobi(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: float = 10.0,
+                         step_size: float = 1e-4, zero_start: bool = False, accumulate_time: bool = False) -> MasterRun:
+    """Our driver's Jacobi loop (cosim.driver's FMU loading and calls), optionally with
+    fmpy.ssp's two differences: every connector 0 before the first step (``zero_start``) and
+    t += h instead of t = k h (``accumulate_time``), stepping while t < stop like fmpy.ssp.
+    With both False it must equal ``cosim.driver.run(ordering="jacobi")`` bit for bit (tested),
+    which makes it the like-for-like reference for fmpy.ssp."""
+    import ctypes
+
+    from cosim.driver import CONTROLLER_INPUTS, PLANT_OUTPUTS, load_unit
+
+    plant, ctrl = load_unit(plant_fmu, "plant"), load_unit(controller_fmu, "controller")
+    c_double, c_uint = ctypes.c_double, ctypes.c_uint
+
+    def vrs(unit, names):
+        return (c_uint * len(names))(*(unit.md.variables[n].value_reference for n in names))
+
+    p_out, c_in = vrs(plant, PLANT_OUTPUTS), vrs(ctrl, CONTROLLER_INPUTS)
+    c_out = vrs(ctrl, [f"U[{i}]" for i in JOINTS] + [f"xi[{i}]" for i in JOINTS])
+    p_in = vrs(plant, [f"U[{i}]" for i in JOINTS])
+    pbuf, cbuf = (c_double * 9)(), (c_double * 6)()
+    cp, cc = plant.instantiate("plant"), ctrl.instantiate("controller")
+    rows: list[tuple] = []
+    ok, msg = True, ""
+    t0 = _time.perf_counter()
+    try:
+        for unit, c in ((plant, cp), (ctrl, cc)):
+            for st in (unit.SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), unit.EnterInitializationMode(c),
+                       unit.ExitInitializationMode(c)):
+                if st > 1:
+                    raise RuntimeError(f"{unit.role}: initialization returned {st}")
+        if zero_start:
+            zeros9, zeros3 = (c_double * 9)(), (c_double * 3)()
+            ctrl.SetReal(cc, c_in, 9, zeros9)
+            plant.SetReal(cp, p_in, 3, zeros3)
+        else:  # the driver's consistent exchange at t0
+            plant.GetReal(cp, p_out, 9, pbuf)
+            ctrl.SetReal(cc, c_in, 9, pbuf)
+            ctrl.GetReal(cc, c_out, 6, cbuf)
+            plant.SetReal(cp, p_in, 3, cbuf)
+            rows.append((0.0, *pbuf, *cbuf))
+        k, t = 0, 0.0
+        while (t < stop_time) if accumulate_time else (k < int(round(stop_time / step_size))):
+            if not accumulate_time:
+                t = k * step_size
+            st_c = ctrl.DoStep(cc, t, step_size, 1)
+            st_p = plant.DoStep(cp, t, step_size, 1)
+            if st_c > 1 or st_p > 1:
+                raise RuntimeError(f"DoStep at t = {t}: controller {st_c}, plant {st_p}")
+            k += 1
+            t = t + step_size if accumulate_time else k * step_size
+            plant.GetReal(cp, p_out, 9, pbuf)
+            ctrl.GetReal(cc, c_out, 6, cbuf)
+            ctrl.SetReal(cc, c_in, 9, pbuf)
+            plant.SetReal(cp, p_in, 3, cbuf)
+            rows.append((t, *pbuf, *cbuf))
+    except RuntimeError as e:
+        ok, msg = False, str(e)
     finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-    summary = [row for row in read_trace(trace) if row.get("fn") == "Summary" and row.get("model") == "fmu_plant"]
-    injected = sum(int(row["injected_calls"]) for row in summary)
-    return StatusProbe(master, status, injected <= 1, reported, injected, msg[:300])
+        for unit, c in ((plant, cp), (ctrl, cc)):
+            unit.FreeInstance(c)
+    wall = _time.perf_counter() - t0
+    data = np.asarray(rows)
+    names = ["time", *(f"{c}{i}" for c in ("q", "qdot", "I") for i in JOINTS), "U1", "U2", "U3", "xi1", "xi2", "xi3"]
+    cols = {n: data[:, j] for j, n in enumerate(names)}
+    return MasterRun("reference Jacobi loop" + (" (zero start, t += h)" if zero_start else ""), "-", cols, ok, msg,
+                     wall)
