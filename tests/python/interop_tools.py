@@ -183,13 +183,32 @@ def run_libcosim(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: f
     status = ex.status()
     cols: dict[str, np.ndarray] = {}
     for slave, vr, col in watched:
-        tp, steps, vals = obs.time_series_real_samples(slave, vr, from_step=0, sample_count=n_steps + 5)
-        cols.setdefault("time", np.asarray(tp, dtype=np.int64) / NS)
-        cols[col] = np.asarray(vals)
+        tp, vals = _real_samples(obs, slave, vr, n_steps + 5)
+        cols.setdefault("time", tp / NS)
+        cols[col] = vals
     msg = "" if ok else f"simulate_until returned failure: {_cosim_error()}"
     reached = status.current_time / NS
     return MasterRun("libcosim", package_version("libcosimpy"), cols, bool(ok) and abs(reached - stop_time) < 1e-9,
                      msg, wall, {"current_time": reached, "error_code": status.error_code, "state": status.state})
+
+
+def _real_samples(observer, slave: int, vr: int, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every sample of a time-series observer from step 0 on: (time points in ns, values).
+    Not ``CosimObserver.time_series_real_samples``: libcosimpy 0.0.6 trims its result by the
+    number of zero step numbers, which counts the genuine step-0 sample and so drops the last."""
+    from ctypes import POINTER, c_double, c_int, c_int64, c_size_t, c_uint32
+
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy._internal import libcosimc, wrap_function
+
+    fn = wrap_function(lib=libcosimc(), funcname="cosim_observer_slave_get_real_samples",
+                       argtypes=[POINTER(CosimObserver), c_int, c_uint32, c_int64, c_size_t, POINTER(c_double),
+                                 POINTER(c_int64), POINTER(c_int64)], restype=c_int64)
+    values, steps, times = (c_double * count)(), (c_int64 * count)(), (c_int64 * count)()
+    n = fn(observer.ptr(), slave, vr, 0, count, values, steps, times)
+    if n < 0:
+        raise RuntimeError(f"libcosim: no samples of slave {slave} vr {vr}: {_cosim_error()}")
+    return np.ctypeslib.as_array(times)[:n].copy(), np.ctypeslib.as_array(values)[:n].copy()
 
 
 def _cosim_error() -> str:
@@ -384,11 +403,12 @@ def run_container(container_fmu: str | Path, stop_time: float = 10.0, step_size:
 
 
 def run_driver(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: float = 10.0,
-               step_size: float = 1e-4, ordering: str = "gauss-seidel") -> MasterRun:
+               step_size: float = 1e-4, ordering: str = "gauss-seidel", case: str = "case1") -> MasterRun:
+    """Our driver (``cosim.driver.run``) on a built-in case with the given stop time and step."""
     from cosim.driver import run
     from cosim.scenario import apply_set, builtin_scenario
 
-    sc = apply_set(apply_set(builtin_scenario("case1"), f"stop_time={stop_time!r}"), f"step_size={step_size!r}")
+    sc = apply_set(apply_set(builtin_scenario(case), f"stop_time={stop_time!r}"), f"step_size={step_size!r}")
     t0 = _time.perf_counter()
     r = run(plant_fmu, controller_fmu, sc, ordering=ordering, progress=False)
     return MasterRun(f"cosim driver ({ordering})", f"fmpy {package_version('fmpy')}", dict(r.columns), r.ok,
@@ -519,7 +539,7 @@ def _probe_child(master: str, plant: str, ctrl: str, work: str, status: str, sto
             r = run_fmpy_alone(tp, stop_time)
         else:
             raise ValueError(master)
-        return {"reported": not r.completed, "completed": r.completed, "message": r.message}
+        return {"reported": not bool(r.completed), "completed": bool(r.completed), "message": str(r.message)}
     except Exception as e:  # a master that raises has reported it
         return {"reported": True, "completed": False, "message": f"{type(e).__name__}: {e}"}
 
@@ -621,3 +641,25 @@ def run_reference_jacobi(plant_fmu: str | Path, controller_fmu: str | Path, stop
     cols = {n: data[:, j] for j, n in enumerate(names)}
     return MasterRun("reference Jacobi loop" + (" (zero start, t += h)" if zero_start else ""), "-", cols, ok, msg,
                      wall)
+
+
+# ---------------------------------------------------------------------------------------------
+# One run per process: the interop test modules share their (10 s) runs through this cache
+# ---------------------------------------------------------------------------------------------
+
+_CACHE: dict[tuple, MasterRun] = {}
+
+
+def cached(fn, *args, **kwargs) -> MasterRun:
+    """``fn(*args, **kwargs)`` once per process for the same arguments and FMU files (a path
+    argument is keyed by its modification time too, so a rebuilt FMU is run again)."""
+    def key_of(a):
+        if isinstance(a, (str, Path)) and Path(a).is_file():
+            p = Path(a).resolve()
+            return (str(p), p.stat().st_mtime_ns)
+        return a
+
+    key = (fn.__name__, tuple(key_of(a) for a in args), tuple(sorted((k, key_of(v)) for k, v in kwargs.items())))
+    if key not in _CACHE:
+        _CACHE[key] = fn(*args, **kwargs)
+    return _CACHE[key]
