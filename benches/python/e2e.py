@@ -215,6 +215,21 @@ def python_info() -> dict:
     }
 
 
+def serve(once, steps: int, note: str) -> int:
+    """The row as a server: 'run' -> one run, {"time": s, "q_end": [...]}; EOF or 'quit' ends."""
+    print(json.dumps({"ready": True, "steps": steps, "note": note}), flush=True)
+    for line in sys.stdin:
+        if line.strip() != "run":
+            break
+        try:
+            wall, q_end = once()
+            print(json.dumps({"time": wall, "q_end": q_end}), flush=True)
+        except Exception as e:  # noqa: BLE001 - the row's failure, reported to the caller
+            traceback.print_exc(file=sys.stderr)
+            print(json.dumps({"skip": f"failed: {type(e).__name__}: {e}"}), flush=True)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("row")
@@ -226,6 +241,9 @@ def main(argv=None) -> int:
     ap.add_argument("--controller", type=Path, default=FMU_DIR / "fmu_controller.fmu")
     ap.add_argument("--mock-plant", type=Path)
     ap.add_argument("--mock-controller", type=Path)
+    ap.add_argument("--serve", action="store_true",
+                    help="set up, print {\"ready\": ...}, then one run per 'run' line on stdin "
+                         "(end_to_end interleaves the rows this way)")
     a = ap.parse_args(argv)
     try:
         if a.row == "build-mocks":
@@ -261,6 +279,8 @@ def main(argv=None) -> int:
             print(json.dumps({"skip": skip}))
             return 0
         once, steps, note = row
+        if a.serve:
+            return serve(once, steps, note)
         for _ in range(a.warmup):
             once()
         times, q_end = [], []

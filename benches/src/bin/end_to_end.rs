@@ -10,14 +10,18 @@
 //! sampled (0 for masters that compute exactly what the monolithic loop does). `--smoke` (CI):
 //! 1 run, no warm-up, 0.05 s of simulated time, every row executed once.
 //!
-//! The Python rows run `benches/python/e2e.py` (with `.venv/bin/python`), one process per row;
+//! The runs are interleaved: every row is set up first, then each round runs every row once
+//! (warm-up rounds first), so that a slow period of the shared machine hits all rows alike
+//! instead of one row's five runs. The Python rows are `benches/python/e2e.py ROW --serve`
+//! processes (with `.venv/bin/python`), one per row, kept alive and told to run once per round;
 //! a row whose master is not installed or fails prints why in its note instead of a time.
 
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::{Child, ChildStdin, ChildStdout, Command, ExitCode, Stdio};
 
 use fmu_benches::fmi::{preload_global, Fmu};
-use fmu_benches::{median, packaged_fmu, repeat, repo_root, step_count, timed, ThinLoop};
+use fmu_benches::{median, packaged_fmu, repo_root, step_count, timed, ThinLoop};
 use system_tests::closed_loop::{
     continuous_settings, run_continuous, run_sampled, ClosedLoopSetup,
 };
@@ -68,27 +72,134 @@ fn options() -> Result<Options, String> {
     Ok(o)
 }
 
-/// One row of the table.
-struct Row {
+/// One run of a row: its timed seconds and q at the stop time.
+type Outcome = Result<(f64, Option<[f64; 3]>), String>;
+type RunOnce<'a> = Box<dyn FnMut() -> Outcome + 'a>;
+
+/// A row: how to run it once, and what it measured.
+struct Row<'a> {
     key: &'static str,
-    label: String,
-    result: Result<Measured, String>,
-}
-
-struct Measured {
-    times: Vec<f64>,
-    steps: usize,
-    q_end: Option<[f64; 3]>,
+    label: &'static str,
     note: String,
+    steps: usize,
+    run: Option<RunOnce<'a>>,
+    times: Vec<f64>,
+    q_end: Option<[f64; 3]>,
+    failure: Option<String>,
 }
 
-impl Measured {
-    fn median(&self) -> f64 {
-        median(&self.times)
+impl<'a> Row<'a> {
+    fn new(key: &'static str, label: &'static str, steps: usize) -> Self {
+        Row {
+            key,
+            label,
+            note: String::new(),
+            steps,
+            run: None,
+            times: Vec::new(),
+            q_end: None,
+            failure: None,
+        }
     }
-    fn us_per_step(&self) -> f64 {
-        self.median() / self.steps as f64 * 1e6
+
+    fn ready(mut self, note: impl Into<String>, run: RunOnce<'a>) -> Self {
+        self.note = note.into();
+        self.run = Some(run);
+        self
     }
+
+    fn failed(mut self, why: String) -> Self {
+        self.failure = Some(why);
+        self
+    }
+
+    fn once(&mut self, keep: bool) {
+        let Some(run) = self.run.as_mut() else {
+            return;
+        };
+        match run() {
+            Ok((wall, q)) => {
+                if keep {
+                    self.times.push(wall);
+                    self.q_end = q.or(self.q_end);
+                }
+            }
+            Err(e) => {
+                eprintln!("end_to_end: {}: {e}", self.key);
+                self.failure = Some(e);
+                self.run = None;
+            }
+        }
+    }
+
+    fn median(&self) -> Option<f64> {
+        (self.failure.is_none() && !self.times.is_empty()).then(|| median(&self.times))
+    }
+}
+
+/// A Python row served by `e2e.py ROW --serve`.
+struct PyServer {
+    child: Child,
+    stdin: ChildStdin,
+    stdout: BufReader<ChildStdout>,
+}
+
+impl PyServer {
+    fn read(&mut self) -> Result<serde_json::Value, String> {
+        let mut line = String::new();
+        loop {
+            line.clear();
+            let n = self
+                .stdout
+                .read_line(&mut line)
+                .map_err(|e| format!("reading e2e.py: {e}"))?;
+            if n == 0 {
+                return Err("e2e.py exited (its stderr above says why)".to_owned());
+            }
+            if line.trim_start().starts_with('{') {
+                break;
+            }
+        }
+        let value: serde_json::Value =
+            serde_json::from_str(line.trim()).map_err(|e| format!("e2e.py output: {e}"))?;
+        if let Some(skip) = value.get("skip").and_then(|s| s.as_str()) {
+            return Err(skip.to_owned());
+        }
+        Ok(value)
+    }
+
+    fn run_once(&mut self) -> Outcome {
+        writeln!(self.stdin, "run").map_err(|e| format!("e2e.py: {e}"))?;
+        self.stdin.flush().map_err(|e| format!("e2e.py: {e}"))?;
+        let v = self.read()?;
+        let wall = v["time"].as_f64().ok_or("e2e.py: no time")?;
+        Ok((wall, q3(&v["q_end"])))
+    }
+}
+
+impl Drop for PyServer {
+    fn drop(&mut self) {
+        let _ = writeln!(self.stdin, "quit");
+        let _ = self.child.wait();
+    }
+}
+
+fn q3(v: &serde_json::Value) -> Option<[f64; 3]> {
+    let q: Vec<f64> = v.as_array()?.iter().filter_map(|x| x.as_f64()).collect();
+    (q.len() == 3).then(|| [q[0], q[1], q[2]])
+}
+
+fn q_of(samples: &[system_tests::closed_loop::Sample]) -> Option<[f64; 3]> {
+    samples
+        .last()
+        .map(|s| [s.plant.q[0], s.plant.q[1], s.plant.q[2]])
+}
+
+struct Mocks {
+    trivial_plant: PathBuf,
+    trivial_controller: PathBuf,
+    model_plant: PathBuf,
+    model_controller: PathBuf,
 }
 
 struct Bench {
@@ -99,13 +210,6 @@ struct Bench {
     h: f64,
     python: PathBuf,
     work: PathBuf,
-    rows: Vec<Row>,
-}
-
-fn q_of(samples: &[system_tests::closed_loop::Sample]) -> Option<[f64; 3]> {
-    samples
-        .last()
-        .map(|s| [s.plant.q[0], s.plant.q[1], s.plant.q[2]])
 }
 
 impl Bench {
@@ -116,167 +220,7 @@ impl Bench {
             .is_none_or(|keys| keys.iter().any(|k| key.starts_with(k.as_str())))
     }
 
-    fn push(&mut self, key: &'static str, label: &str, result: Result<Measured, String>) {
-        match &result {
-            Ok(m) => eprintln!(
-                "end_to_end: {key}: median {:.4} s ({:.3} us/step)",
-                m.median(),
-                m.us_per_step()
-            ),
-            Err(e) => eprintln!("end_to_end: {key}: not measured: {e}"),
-        }
-        self.rows.push(Row {
-            key,
-            label: label.to_owned(),
-            result,
-        });
-    }
-
-    // ---- (a) the monolithic loop -----------------------------------------------------------
-
-    fn monolithic(&mut self) {
-        let setup = self.setup;
-        if self.wanted("a-sampled") {
-            let mut q_end = None;
-            let times = repeat(self.o.warmup, self.o.runs, || {
-                let (record, wall) = timed(|| run_sampled(&setup, usize::MAX));
-                if let Some(f) = record.failure {
-                    return Err(f);
-                }
-                q_end = q_of(&record.samples);
-                Ok(wall)
-            });
-            let r = times.map(|times| Measured {
-                times,
-                steps: self.steps,
-                q_end,
-                note: "sampled_step: U held over h, ExactHold adaptation (the FMUs' scheme)"
-                    .to_owned(),
-            });
-            self.push("a-sampled", "(a) Rust monolithic loop, sampled", r);
-        }
-        if self.wanted("a-continuous") {
-            let interval = setup.stop_time / 10.0;
-            let settings = continuous_settings();
-            let mut q_end = None;
-            let times = repeat(self.o.warmup, self.o.runs, || {
-                let (record, wall) = timed(|| run_continuous(&setup, interval, &settings));
-                if let Some(f) = record.failure {
-                    return Err(f);
-                }
-                q_end = q_of(&record.samples);
-                Ok(wall)
-            });
-            let r = times.map(|times| Measured {
-                times,
-                steps: self.steps,
-                q_end,
-                note: format!(
-                    "one ODE (plant + adaptation), DP5(4) rtol {:e} atol {:e}; per 1e-4 s",
-                    settings.rtol, settings.atol
-                ),
-            });
-            self.push("a-continuous", "(a) Rust monolithic loop, continuous", r);
-        }
-    }
-
-    // ---- (b) compiled masters ----------------------------------------------------------------
-
-    fn thin(&self, plant: &Path, controller: &Path) -> Result<Measured, String> {
-        let p = Fmu::load(plant)?;
-        let c = Fmu::load(controller)?;
-        let mut q_end = None;
-        let (steps, h, stop) = (self.steps, self.h, self.o.stop_time);
-        let times = repeat(self.o.warmup, self.o.runs, || {
-            let mut lp = ThinLoop::new(&p, &c, &self.scenario, stop)?;
-            let (result, wall) = timed(|| lp.run(steps, h));
-            result?;
-            q_end = Some(lp.q());
-            Ok(wall)
-        })?;
-        Ok(Measured {
-            times,
-            steps,
-            q_end,
-            note: String::new(),
-        })
-    }
-
-    fn compiled(&mut self) {
-        let ours = packaged_fmu("fmu_plant").and_then(|p| Ok((p, packaged_fmu("fmu_controller")?)));
-        if self.wanted("b-thin") {
-            let r = ours.clone().and_then(|(p, c)| self.thin(&p, &c)).map(|mut m| {
-                m.note = "libloading, fn pointers; GetReal 9, SetReal 9, GetReal 3, SetReal 3, 2 DoStep"
-                    .to_owned();
-                m
-            });
-            self.push(
-                "b-thin",
-                "(b) compiled master (Rust, thin importer), our FMUs",
-                r,
-            );
-        }
-        if self.wanted("b-fmi") {
-            let r = ours.clone().and_then(|_| self.fmi_crate());
-            self.push(
-                "b-fmi",
-                "(b) compiled master (Rust, `fmi` crate), our FMUs",
-                r,
-            );
-        }
-        if self.wanted("b-c") {
-            let r = self.mocks().and_then(|m| {
-                let mut r = self.thin(&m.model_plant, &m.model_controller)?;
-                r.note = "cosim/mock_model.c: RK4 1e-5 s sub-steps, Euler adaptation, gcc -O2"
-                    .to_owned();
-                Ok(r)
-            });
-            self.push(
-                "b-c",
-                "(b) compiled master, hand-written C FMUs (reference)",
-                r,
-            );
-        }
-        if self.wanted("e-compiled") {
-            let r = ours.and_then(|(p, _)| {
-                let py = self.pythonfmu()?;
-                let mut r = self.thin(&p, &py)?;
-                r.note = "our plant + PyController.fmu (pythonfmu), embedded CPython".to_owned();
-                Ok(r)
-            });
-            self.push("e-compiled", "(e) compiled master, pythonfmu controller", r);
-        }
-    }
-
-    fn fmi_crate(&self) -> Result<Measured, String> {
-        let plant = Unit::load("fmu_plant")?;
-        let controller = Unit::load("fmu_controller")?;
-        let mut q_end = None;
-        let (steps, h, stop) = (self.steps, self.h, self.o.stop_time);
-        let times = repeat(self.o.warmup, self.o.runs, || {
-            let mut lp = ClosedLoop::new(&plant, &controller, &self.scenario, stop)?;
-            let (result, wall) = timed(|| -> Result<(), String> {
-                for k in 0..steps {
-                    lp.measure()?;
-                    lp.actuate()?;
-                    lp.step_both(k as f64 * h, h)?;
-                }
-                lp.measure()
-            });
-            result?;
-            q_end = Some(lp.latest().0);
-            Ok(wall)
-        })?;
-        Ok(Measured {
-            times,
-            steps,
-            q_end,
-            note: "system_tests::master::ClosedLoop (measure, actuate, step_both)".to_owned(),
-        })
-    }
-
-    // ---- helpers built on demand ---------------------------------------------------------------
-
+    /// Runs a helper of e2e.py (build-mocks, build-pythonfmu, python-info).
     fn python_json(&self, args: &[&str]) -> Result<serde_json::Value, String> {
         if !self.python.exists() {
             return Err(format!(
@@ -284,27 +228,24 @@ impl Bench {
                 self.python.display()
             ));
         }
-        let script = repo_root().join("benches/python/e2e.py");
         let output = Command::new(&self.python)
-            .arg(&script)
+            .arg(repo_root().join("benches/python/e2e.py"))
             .args(args)
             .current_dir(repo_root())
             .output()
             .map_err(|e| format!("{}: {e}", self.python.display()))?;
         let stdout = String::from_utf8_lossy(&output.stdout);
-        let last = stdout.lines().rev().find(|l| l.starts_with('{'));
-        let value: serde_json::Value = match last {
-            Some(line) => serde_json::from_str(line).map_err(|e| format!("e2e.py output: {e}"))?,
-            None => {
-                let stderr = String::from_utf8_lossy(&output.stderr);
-                let tail: Vec<&str> = stderr.lines().rev().take(5).collect();
-                return Err(format!(
-                    "e2e.py {} printed no result; stderr: {}",
-                    args.join(" "),
-                    tail.into_iter().rev().collect::<Vec<_>>().join(" | ")
-                ));
-            }
+        let Some(line) = stdout.lines().rev().find(|l| l.starts_with('{')) else {
+            let stderr = String::from_utf8_lossy(&output.stderr);
+            let tail: Vec<&str> = stderr.lines().rev().take(5).collect();
+            return Err(format!(
+                "e2e.py {} printed no result; stderr: {}",
+                args.join(" "),
+                tail.into_iter().rev().collect::<Vec<_>>().join(" | ")
+            ));
         };
+        let value: serde_json::Value =
+            serde_json::from_str(line).map_err(|e| format!("e2e.py output: {e}"))?;
         if let Some(skip) = value.get("skip").and_then(|s| s.as_str()) {
             return Err(skip.to_owned());
         }
@@ -328,14 +269,14 @@ impl Bench {
         })
     }
 
+    /// Builds PyController.fmu, and makes the process ready to embed CPython for it (the
+    /// pythonfmu export library expects libpython's symbols in the process).
     fn pythonfmu(&self) -> Result<PathBuf, String> {
         let v = self.python_json(&["build-pythonfmu", &self.work.to_string_lossy()])?;
         let fmu = v["fmu"]
             .as_str()
             .map(|p| repo_root().join(p))
             .ok_or("build-pythonfmu: no path")?;
-        // The pythonfmu export library expects libpython's symbols in the process, and an
-        // interpreter that finds its standard library.
         let info = self.python_json(&["python-info"])?;
         let libpython = info["libpython"].as_str().unwrap_or_default();
         if libpython.is_empty() || info["shared"].as_bool() != Some(true) {
@@ -348,44 +289,208 @@ impl Bench {
         Ok(fmu)
     }
 
-    // ---- (c) (d) (e) (f): Python rows ----------------------------------------------------------
-
-    fn python_row(&self, row: &str, extra: &[String]) -> Result<Measured, String> {
-        let stop = self.o.stop_time.to_string();
-        let runs = self.o.runs.to_string();
-        let warmup = self.o.warmup.to_string();
-        let mut args = vec![
-            row,
-            "--stop-time",
-            stop.as_str(),
-            "--runs",
-            runs.as_str(),
-            "--warmup",
-            warmup.as_str(),
-        ];
-        args.extend(extra.iter().map(String::as_str));
-        let v = self.python_json(&args)?;
-        let times: Vec<f64> = v["times"]
-            .as_array()
-            .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-            .unwrap_or_default();
-        if times.is_empty() {
-            return Err(format!("{row}: no times"));
+    fn serve(&self, row: &str, extra: &[String]) -> Result<(PyServer, usize, String), String> {
+        if !self.python.exists() {
+            return Err(format!(
+                "{} missing: run `bash scripts/setup.sh`",
+                self.python.display()
+            ));
         }
-        let q: Vec<f64> = v["q_end"]
-            .as_array()
-            .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-            .unwrap_or_default();
-        Ok(Measured {
-            times,
-            steps: v["steps"].as_u64().unwrap_or(self.steps as u64) as usize,
-            q_end: (q.len() == 3).then(|| [q[0], q[1], q[2]]),
-            note: v["note"].as_str().unwrap_or_default().to_owned(),
-        })
+        let mut child = Command::new(&self.python)
+            .arg(repo_root().join("benches/python/e2e.py"))
+            .arg(row)
+            .args(["--serve", "--stop-time", &self.o.stop_time.to_string()])
+            .args(extra)
+            .current_dir(repo_root())
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .map_err(|e| format!("{}: {e}", self.python.display()))?;
+        let stdin = child.stdin.take().ok_or("no stdin")?;
+        let stdout = BufReader::new(child.stdout.take().ok_or("no stdout")?);
+        let mut server = PyServer {
+            child,
+            stdin,
+            stdout,
+        };
+        let ready = server.read()?;
+        let steps = ready["steps"].as_u64().unwrap_or(self.steps as u64) as usize;
+        let note = ready["note"].as_str().unwrap_or_default().to_owned();
+        Ok((server, steps, note))
     }
 
-    fn python(&mut self) {
-        let python_rows: [(&'static str, &str, &str); 9] = [
+    fn python_row(
+        &self,
+        key: &'static str,
+        label: &'static str,
+        row: &str,
+        extra: &[String],
+    ) -> Row<'static> {
+        let r = Row::new(key, label, self.steps);
+        match self.serve(row, extra) {
+            Ok((mut server, steps, note)) => {
+                let mut r = r.ready(note, Box::new(move || server.run_once()));
+                r.steps = steps;
+                r
+            }
+            Err(e) => r.failed(e),
+        }
+    }
+
+    fn thin_row(
+        &self,
+        key: &'static str,
+        label: &'static str,
+        plant: Result<PathBuf, String>,
+        controller: Result<PathBuf, String>,
+        note: &str,
+    ) -> Row<'static> {
+        let r = Row::new(key, label, self.steps);
+        let loaded = plant
+            .and_then(|p| Fmu::load(&p))
+            .and_then(|p| Ok((p, Fmu::load(&controller?)?)));
+        let (p, c) = match loaded {
+            Ok(units) => units,
+            Err(e) => return r.failed(e),
+        };
+        let (steps, h, stop) = (self.steps, self.h, self.o.stop_time);
+        let scenario = self.scenario.clone();
+        r.ready(
+            note,
+            Box::new(move || {
+                let mut lp = ThinLoop::new(&p, &c, &scenario, stop)?;
+                let (result, wall) = timed(|| lp.run(steps, h));
+                result?;
+                Ok((wall, Some(lp.q())))
+            }),
+        )
+    }
+
+    fn fmi_crate_row(&self) -> Row<'static> {
+        let r = Row::new(
+            "b-fmi",
+            "(b) compiled master (Rust, `fmi` crate), our FMUs",
+            self.steps,
+        );
+        let units = Unit::load("fmu_plant").and_then(|p| Ok((p, Unit::load("fmu_controller")?)));
+        let (plant, controller) = match units {
+            Ok(units) => units,
+            Err(e) => return r.failed(e),
+        };
+        let (steps, h, stop) = (self.steps, self.h, self.o.stop_time);
+        let scenario = self.scenario.clone();
+        r.ready(
+            "system_tests::master::ClosedLoop (measure, actuate, step_both)",
+            Box::new(move || {
+                let mut lp = ClosedLoop::new(&plant, &controller, &scenario, stop)?;
+                let (result, wall) = timed(|| -> Result<(), String> {
+                    for k in 0..steps {
+                        lp.measure()?;
+                        lp.actuate()?;
+                        lp.step_both(k as f64 * h, h)?;
+                    }
+                    lp.measure()
+                });
+                result?;
+                Ok((wall, Some(lp.latest().0)))
+            }),
+        )
+    }
+
+    /// Every wanted row, set up and ready to run.
+    fn rows(&self) -> Vec<Row<'static>> {
+        let mut rows = Vec::new();
+        let setup = self.setup;
+        let steps = self.steps;
+        if self.wanted("a-sampled") {
+            rows.push(
+                Row::new("a-sampled", "(a) Rust monolithic loop, sampled", steps).ready(
+                    "sampled_step: U held over h, ExactHold adaptation (the FMUs' scheme)",
+                    Box::new(move || {
+                        let (record, wall) = timed(|| run_sampled(&setup, usize::MAX));
+                        match record.failure {
+                            Some(f) => Err(f),
+                            None => Ok((wall, q_of(&record.samples))),
+                        }
+                    }),
+                ),
+            );
+        }
+        if self.wanted("a-continuous") {
+            let interval = setup.stop_time / 10.0;
+            let settings = continuous_settings();
+            rows.push(
+                Row::new(
+                    "a-continuous",
+                    "(a) Rust monolithic loop, continuous",
+                    steps,
+                )
+                .ready(
+                    format!(
+                        "one ODE (plant + adaptation), DP5(4) rtol {:e} atol {:e}; per 1e-4 s",
+                        settings.rtol, settings.atol
+                    ),
+                    Box::new(move || {
+                        let (record, wall) = timed(|| run_continuous(&setup, interval, &settings));
+                        match record.failure {
+                            Some(f) => Err(f),
+                            None => Ok((wall, q_of(&record.samples))),
+                        }
+                    }),
+                ),
+            );
+        }
+        if self.wanted("b-thin") {
+            rows.push(self.thin_row(
+                "b-thin",
+                "(b) compiled master (Rust, thin importer), our FMUs",
+                packaged_fmu("fmu_plant"),
+                packaged_fmu("fmu_controller"),
+                "libloading, fn pointers; GetReal 9, SetReal 9, GetReal 3, SetReal 3, 2 DoStep",
+            ));
+        }
+        if self.wanted("b-fmi") {
+            rows.push(self.fmi_crate_row());
+        }
+        let mocks = if ["b-c", "c-floor"].iter().any(|k| self.wanted(k)) {
+            Some(self.mocks())
+        } else {
+            None
+        };
+        let mock = |pick: fn(&Mocks) -> &PathBuf| -> Result<PathBuf, String> {
+            match &mocks {
+                Some(Ok(m)) => Ok(pick(m).clone()),
+                Some(Err(e)) => Err(e.clone()),
+                None => Err("not built".to_owned()),
+            }
+        };
+        if self.wanted("b-c") {
+            rows.push(self.thin_row(
+                "b-c",
+                "(b) compiled master, hand-written C FMUs (reference)",
+                mock(|m| &m.model_plant),
+                mock(|m| &m.model_controller),
+                "cosim/mock_model.c: RK4 1e-5 s sub-steps, Euler adaptation, gcc -O2",
+            ));
+        }
+        let pythonfmu = if self.wanted("e-") {
+            Some(self.pythonfmu())
+        } else {
+            None
+        };
+        if self.wanted("e-compiled") {
+            let py = pythonfmu
+                .clone()
+                .unwrap_or_else(|| Err("not built".to_owned()));
+            rows.push(self.thin_row(
+                "e-compiled",
+                "(e) compiled master, pythonfmu controller",
+                packaged_fmu("fmu_plant"),
+                py,
+                "our plant + PyController.fmu (pythonfmu), embedded CPython",
+            ));
+        }
+        let python_rows: [(&'static str, &'static str, &'static str); 9] = [
             (
                 "c-driver",
                 "fmpy-driver",
@@ -416,157 +521,136 @@ impl Bench {
             ),
             ("f-numba", "numba", "(f) numba sampled loop"),
         ];
-        let mut mocks = None;
         for (key, row, label) in python_rows {
             if !self.wanted(key) {
                 continue;
             }
             let mut extra = Vec::new();
             if row.starts_with("fmpy-floor") {
-                if mocks.is_none() {
-                    mocks = Some(self.mocks());
-                }
-                match &mocks {
-                    Some(Ok(m)) => {
+                match (mock(|m| &m.trivial_plant), mock(|m| &m.trivial_controller)) {
+                    (Ok(p), Ok(c)) => {
                         extra.push("--mock-plant".to_owned());
-                        extra.push(m.trivial_plant.to_string_lossy().into_owned());
+                        extra.push(p.to_string_lossy().into_owned());
                         extra.push("--mock-controller".to_owned());
-                        extra.push(m.trivial_controller.to_string_lossy().into_owned());
+                        extra.push(c.to_string_lossy().into_owned());
                     }
-                    Some(Err(e)) => {
-                        let e = e.clone();
-                        self.push(key, label, Err(e));
+                    (Err(e), _) | (_, Err(e)) => {
+                        rows.push(Row::new(key, label, steps).failed(e));
                         continue;
                     }
-                    None => {}
                 }
             }
-            let r = self.python_row(row, &extra);
-            self.push(key, label, r);
+            rows.push(self.python_row(key, label, row, &extra));
         }
         if self.wanted("e-fmpy") {
-            let r = self.pythonfmu().and_then(|py| {
-                self.python_row(
-                    "pythonfmu-fmpy",
-                    &["--controller".to_owned(), py.to_string_lossy().into_owned()],
-                )
-            });
-            let r = r.map(|mut m| {
-                m.note = format!("our plant + PyController.fmu; {}", m.note);
-                m
-            });
-            self.push("e-fmpy", "(e) fmpy bare loop, pythonfmu controller", r);
-        }
-    }
-
-    // ---- the table -----------------------------------------------------------------------------
-
-    fn print(&self) {
-        let reference = self
-            .rows
-            .iter()
-            .find(|r| r.key == "a-sampled")
-            .and_then(|r| r.result.as_ref().ok());
-        let ref_median = reference.map(Measured::median);
-        let ref_q = reference.and_then(|m| m.q_end);
-        println!(
-            "case 1: {} s at h = {} s ({} communication steps); median of {} run(s) after {} warm-up",
-            self.o.stop_time, self.h, self.steps, self.o.runs, self.o.warmup
-        );
-        let header = [
-            "row",
-            "wall [s]",
-            "us/step",
-            "x (a) sampled",
-            "|dq(T)|",
-            "note",
-        ];
-        let mut lines = Vec::new();
-        for row in &self.rows {
-            match &row.result {
-                Ok(m) => {
-                    let ratio =
-                        ref_median.map_or("-".to_owned(), |r| format!("{:.2}", m.median() / r));
-                    let dq = match (m.q_end, ref_q) {
-                        (Some(q), Some(r)) => {
-                            let d = (0..3).map(|i| (q[i] - r[i]).abs()).fold(0.0, f64::max);
-                            format!("{d:.1e}")
-                        }
-                        _ => "-".to_owned(),
-                    };
-                    lines.push([
-                        row.label.clone(),
-                        format!("{:.4}", m.median()),
-                        format!("{:.3}", m.us_per_step()),
-                        ratio,
-                        dq,
-                        format!(
-                            "{} (min {:.4}, max {:.4})",
-                            m.note,
-                            m.times.iter().copied().fold(f64::INFINITY, f64::min),
-                            m.times.iter().copied().fold(0.0, f64::max)
-                        ),
-                    ]);
+            let label = "(e) fmpy bare loop, pythonfmu controller";
+            match pythonfmu.unwrap_or_else(|| Err("not built".to_owned())) {
+                Ok(py) => {
+                    let extra = ["--controller".to_owned(), py.to_string_lossy().into_owned()];
+                    let mut r = self.python_row("e-fmpy", label, "pythonfmu-fmpy", &extra);
+                    r.note = format!("our plant + PyController.fmu; {}", r.note);
+                    rows.push(r);
                 }
-                Err(e) => lines.push([
-                    row.label.clone(),
-                    "-".to_owned(),
-                    "-".to_owned(),
-                    "-".to_owned(),
-                    "-".to_owned(),
-                    format!("not measured: {e}"),
-                ]),
+                Err(e) => rows.push(Row::new("e-fmpy", label, steps).failed(e)),
             }
         }
-        if self.o.markdown {
-            println!("| {} |", header.join(" | "));
-            println!("|{}", " --- |".repeat(header.len()));
-            for l in &lines {
-                println!("| {} |", l.join(" | "));
-            }
-            return;
-        }
-        let widths: Vec<usize> = (0..5)
-            .map(|i| {
-                lines
-                    .iter()
-                    .map(|l| l[i].chars().count())
-                    .chain([header[i].len()])
-                    .max()
-                    .unwrap_or(0)
-            })
-            .collect();
-        let fmt = |cells: &[String]| {
-            let mut s = String::new();
-            for (i, c) in cells.iter().enumerate() {
-                if i < 5 {
-                    let pad = widths[i].saturating_sub(c.chars().count());
-                    if i == 0 {
-                        s.push_str(c);
-                        s.push_str(&" ".repeat(pad));
-                    } else {
-                        s.push_str(&" ".repeat(pad));
-                        s.push_str(c);
-                    }
-                    s.push_str("  ");
-                } else {
-                    s.push_str(c);
-                }
-            }
-            s
-        };
-        println!("{}", fmt(&header.map(str::to_owned)));
-        for l in &lines {
-            println!("{}", fmt(l));
-        }
+        rows
     }
 }
 
-struct Mocks {
-    trivial_plant: PathBuf,
-    trivial_controller: PathBuf,
-    model_plant: PathBuf,
-    model_controller: PathBuf,
+fn print(o: &Options, h: f64, steps: usize, rows: &[Row<'_>]) {
+    let reference = rows.iter().find(|r| r.key == "a-sampled");
+    let ref_median = reference.and_then(Row::median);
+    let ref_q = reference.and_then(|r| r.q_end);
+    println!(
+        "case 1: {} s at h = {} s ({} communication steps); median of {} interleaved run(s) after {} warm-up round(s)",
+        o.stop_time, h, steps, o.runs, o.warmup
+    );
+    let header = [
+        "row",
+        "wall [s]",
+        "us/step",
+        "x (a) sampled",
+        "|dq(T)|",
+        "note",
+    ];
+    let mut lines = Vec::new();
+    for row in rows {
+        match row.median() {
+            Some(m) => {
+                let ratio = ref_median.map_or("-".to_owned(), |r| format!("{:.2}", m / r));
+                let dq = match (row.q_end, ref_q) {
+                    (Some(q), Some(r)) => {
+                        let d = (0..3).map(|i| (q[i] - r[i]).abs()).fold(0.0, f64::max);
+                        format!("{d:.1e}")
+                    }
+                    _ => "-".to_owned(),
+                };
+                let min = row.times.iter().copied().fold(f64::INFINITY, f64::min);
+                let max = row.times.iter().copied().fold(0.0, f64::max);
+                lines.push([
+                    row.label.to_owned(),
+                    format!("{m:.4}"),
+                    format!("{:.3}", m / row.steps as f64 * 1e6),
+                    ratio,
+                    dq,
+                    format!("{} (min {min:.4}, max {max:.4})", row.note),
+                ]);
+            }
+            None => lines.push([
+                row.label.to_owned(),
+                "-".to_owned(),
+                "-".to_owned(),
+                "-".to_owned(),
+                "-".to_owned(),
+                format!(
+                    "not measured: {}",
+                    row.failure.as_deref().unwrap_or("no run")
+                ),
+            ]),
+        }
+    }
+    if o.markdown {
+        println!("| {} |", header.join(" | "));
+        println!("|{}", " --- |".repeat(header.len()));
+        for l in &lines {
+            println!("| {} |", l.join(" | "));
+        }
+        return;
+    }
+    let widths: Vec<usize> = (0..5)
+        .map(|i| {
+            lines
+                .iter()
+                .map(|l| l[i].chars().count())
+                .chain([header[i].len()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let fmt = |cells: &[String]| {
+        let mut s = String::new();
+        for (i, c) in cells.iter().enumerate() {
+            if i < 5 {
+                let pad = widths[i].saturating_sub(c.chars().count());
+                if i == 0 {
+                    s.push_str(c);
+                    s.push_str(&" ".repeat(pad));
+                } else {
+                    s.push_str(&" ".repeat(pad));
+                    s.push_str(c);
+                }
+                s.push_str("  ");
+            } else {
+                s.push_str(c);
+            }
+        }
+        s
+    };
+    println!("{}", fmt(&header.map(str::to_owned)));
+    for l in &lines {
+        println!("{}", fmt(l));
+    }
 }
 
 fn run() -> Result<bool, String> {
@@ -578,7 +662,7 @@ fn run() -> Result<bool, String> {
     let steps = step_count(o.stop_time, h);
     let work = repo_root().join("target/fmu_benches");
     std::fs::create_dir_all(&work).map_err(|e| format!("{}: {e}", work.display()))?;
-    let mut bench = Bench {
+    let bench = Bench {
         o,
         scenario,
         setup,
@@ -586,13 +670,27 @@ fn run() -> Result<bool, String> {
         h,
         python: repo_root().join(".venv/bin/python"),
         work,
-        rows: Vec::new(),
     };
-    bench.monolithic();
-    bench.compiled();
-    bench.python();
-    bench.print();
-    // The smoke run fails when one of the project's own rows did not run.
+    let mut rows = bench.rows();
+    for row in &rows {
+        if let Some(f) = &row.failure {
+            eprintln!("end_to_end: {}: not available: {f}", row.key);
+        }
+    }
+    let rounds = bench.o.warmup + bench.o.runs;
+    for round in 0..rounds {
+        let keep = round >= bench.o.warmup;
+        for row in rows.iter_mut() {
+            row.once(keep);
+        }
+        eprintln!(
+            "end_to_end: round {}/{rounds}{} done",
+            round + 1,
+            if keep { "" } else { " (warm-up)" }
+        );
+    }
+    print(&bench.o, h, steps, &rows);
+    // The run fails when one of the project's own rows did not run.
     let own = [
         "a-sampled",
         "a-continuous",
@@ -601,10 +699,9 @@ fn run() -> Result<bool, String> {
         "c-driver",
         "f-numba",
     ];
-    let failed: Vec<&str> = bench
-        .rows
+    let failed: Vec<&str> = rows
         .iter()
-        .filter(|r| own.contains(&r.key) && r.result.is_err())
+        .filter(|r| own.contains(&r.key) && r.median().is_none())
         .map(|r| r.key)
         .collect();
     if !failed.is_empty() {

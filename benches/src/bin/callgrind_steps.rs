@@ -1,0 +1,53 @@
+//! The harness `scripts/callgrind_counts.sh` runs under `valgrind --tool=callgrind`: case 1's
+//! closed loop over the packaged FMUs' C ABI (the thin master of `fmu_benches::ThinLoop`) for
+//! `--steps N` communication steps (0 for the baseline run). Prints the number of calls of each
+//! exported function it made, so that per-call instruction counts can be formed.
+//!
+//!     callgrind_steps --steps N
+
+use std::process::ExitCode;
+
+use fmu_benches::fmi::Fmu;
+use fmu_benches::{packaged_fmu, ThinLoop};
+use system_tests::scenario::Scenario;
+
+fn run() -> Result<(), String> {
+    let mut steps = 100_000usize;
+    let mut args = std::env::args().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--steps" => {
+                steps = args
+                    .next()
+                    .ok_or("--steps needs a value")?
+                    .parse()
+                    .map_err(|e| format!("--steps: {e}"))?
+            }
+            other => return Err(format!("unknown argument `{other}`")),
+        }
+    }
+    let scenario = Scenario::builtin("case1")?;
+    let h = scenario.step_size;
+    let stop = (steps as f64 * h).max(h);
+    let plant = Fmu::load(&packaged_fmu("fmu_plant")?)?;
+    let controller = Fmu::load(&packaged_fmu("fmu_controller")?)?;
+    let mut lp = ThinLoop::new(&plant, &controller, &scenario, stop)?;
+    lp.run(steps, h)?;
+    println!(
+        "steps {steps}: plant fmi2DoStep {steps}, fmi2GetReal {}, fmi2SetReal {steps}; \
+         controller fmi2DoStep {steps}, fmi2GetReal {steps}, fmi2SetReal {steps}; q = {:?}",
+        steps + 1,
+        lp.q()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("callgrind_steps: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
