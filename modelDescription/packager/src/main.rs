@@ -3,11 +3,15 @@
 //! For each FMU of the workspace, from its variable table (the one source of truth):
 //! 1. generate `modelDescription.xml` and compare it with the committed `<id>/modelDescription.xml`
 //!    (a stale one is an error; `--update` rewrites it, to be reviewed and committed);
-//! 2. build the release cdylibs (`cargo build --release --lib -p fmu_plant -p fmu_controller`);
+//! 2. build the release cdylibs for glibc 2.17, so that the shipped `.so` loads on old Linux
+//!    systems too (`cargo zigbuild --release --lib --target x86_64-unknown-linux-gnu.2.17
+//!    -p fmu_plant -p fmu_controller`; cargo-zigbuild and zig come from PyPI, installed into
+//!    `.venv` by `scripts/setup.sh`); `--target-glibc host` builds with plain `cargo build`;
 //! 3. check that the `.so` exports only `fmi2*` symbols (with `nm -D`, where it is installed);
 //! 4. write `target/fmu/<id>.fmu`: a zip of `modelDescription.xml`,
-//!    `binaries/linux64/<id>.so` (from `target/release/lib<id>.so`) and
-//!    `documentation/index.html`, with fixed time stamps so the same inputs give the same bytes.
+//!    `binaries/linux64/<id>.so` (from `target/x86_64-unknown-linux-gnu/release/lib<id>.so`, or
+//!    `target/release/` for a host build) and `documentation/index.html`, with fixed time stamps
+//!    so the same inputs give the same bytes.
 
 use std::fs;
 use std::io::Write as _;
@@ -20,14 +24,22 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
 const USAGE: &str = "\
-usage: cargo fmu [--update] [--no-build] [--target-glibc VERSION] [--out DIR]
+usage: cargo fmu [--update] [--no-build] [--target-glibc VERSION|host] [--out DIR]
 
   --update                 rewrite the committed <id>/modelDescription.xml when it is stale
                            (review the diff and commit it: the interface changed)
   --no-build               package the cdylibs already in target/ instead of building them
-  --target-glibc VERSION   build with `cargo zigbuild --target x86_64-unknown-linux-gnu.VERSION`
-                           (e.g. 2.17) so the .so runs on older Linux; needs cargo-zigbuild
+  --target-glibc VERSION   the oldest glibc the .so must load with (default 2.17): built with
+                           `cargo zigbuild --target x86_64-unknown-linux-gnu.VERSION`, which needs
+                           cargo-zigbuild and zig (`bash scripts/setup.sh` installs both into
+                           .venv from PyPI; found on PATH or in .venv/bin)
+  --target-glibc host      plain `cargo build`: the .so needs the build machine's glibc or newer
   --out DIR                where to write the .fmu files (default: <target>/fmu)";
+
+/// The glibc the shipped `.so` is built for by default: RHEL/CentOS 7 era (2014).
+const DEFAULT_TARGET_GLIBC: &str = "2.17";
+/// The host triple, and so the target of the glibc-versioned build.
+const TRIPLE: &str = "x86_64-unknown-linux-gnu";
 
 /// The cdylib crates `cargo fmu` builds; each one's crate name is its modelIdentifier.
 const FMU_CRATES: [&str; 2] = ["fmu_plant", "fmu_controller"];
@@ -122,6 +134,7 @@ impl Layout {
 struct Options {
     update: bool,
     build: bool,
+    /// `Some(version)`: `cargo zigbuild` for that glibc; `None`: a host `cargo build`.
     target_glibc: Option<String>,
     out: Option<PathBuf>,
 }
@@ -129,6 +142,7 @@ struct Options {
 fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Options, String> {
     let mut options = Options {
         build: true,
+        target_glibc: Some(DEFAULT_TARGET_GLIBC.to_owned()),
         ..Options::default()
     };
     let mut args = args.into_iter();
@@ -139,14 +153,18 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Options, Stri
             "--target-glibc" => {
                 let version = args
                     .next()
-                    .ok_or("--target-glibc needs a version, e.g. 2.17")?;
+                    .ok_or("--target-glibc needs a version, e.g. 2.17, or host")?;
+                if version == "host" {
+                    options.target_glibc = None;
+                    continue;
+                }
                 let valid = !version.is_empty()
                     && version
                         .split('.')
                         .all(|part| !part.is_empty() && part.bytes().all(|b| b.is_ascii_digit()));
                 if !valid {
                     return Err(format!(
-                        "--target-glibc {version}: expected a version like 2.17"
+                        "--target-glibc {version}: expected a version like 2.17, or host"
                     ));
                 }
                 options.target_glibc = Some(version);
@@ -207,42 +225,92 @@ fn first_difference(committed: &str, generated: &str) -> String {
     }
 }
 
-/// The build command and the directory its `.so` files land in.
-fn build_command(layout: &Layout, options: &Options) -> Result<(Command, PathBuf), String> {
+/// The directory the `.so` files of a build land in.
+fn so_dir(layout: &Layout, options: &Options) -> PathBuf {
+    match &options.target_glibc {
+        None => layout.target.join("release"),
+        Some(_) => layout.target.join(TRIPLE).join("release"),
+    }
+}
+
+/// The build command (not yet checked for cargo-zigbuild, see [`zigbuild_path`]).
+///
+/// The zigbuild runs from the target directory with `--manifest-path`: zig prints its include
+/// directories relative to the working directory when they lie below it, and cargo-zigbuild
+/// hands those to bindgen (fmi-sys' build script), which runs elsewhere and then cannot find
+/// `stddef.h`. With zig in `<root>/.venv`, the workspace root is such a directory; the target
+/// directory is not.
+fn build_command(layout: &Layout, options: &Options) -> Command {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(&cargo);
-    command.current_dir(&layout.root);
-    let so_dir = match &options.target_glibc {
+    match &options.target_glibc {
         None => {
+            command.current_dir(&layout.root);
             command.arg("build");
-            layout.target.join("release")
         }
         Some(version) => {
-            let available = Command::new(&cargo)
-                .args(["zigbuild", "--help"])
-                .output()
-                .is_ok_and(|output| output.status.success());
-            if !available {
-                return Err(format!(
-                    "--target-glibc {version} builds with cargo-zigbuild, which is not installed \
-                     (`cargo install --locked cargo-zigbuild`, plus zig, e.g. \
-                     `pip install ziglang`)"
-                ));
-            }
-            let triple = "x86_64-unknown-linux-gnu";
-            command.args(["zigbuild", "--target", &format!("{triple}.{version}")]);
-            layout.target.join(triple).join("release")
+            command.current_dir(&layout.target);
+            command.args(["zigbuild", "--target", &format!("{TRIPLE}.{version}")]);
+            command.arg("--manifest-path");
+            command.arg(layout.root.join("Cargo.toml"));
         }
-    };
+    }
     command.args(["--release", "--lib"]);
     for krate in FMU_CRATES {
         command.args(["-p", krate]);
     }
-    Ok((command, so_dir))
+    command
+}
+
+/// The PATH under which `cargo zigbuild` works: the current one, or the current one with the
+/// project's `.venv/bin` (where scripts/setup.sh installs cargo-zigbuild and, as the Python
+/// package ziglang, zig) in front. An error says how to get it.
+fn zigbuild_path(layout: &Layout, version: &str) -> Result<std::ffi::OsString, String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let current = std::env::var_os("PATH").unwrap_or_default();
+    let venv_bin = layout.root.join(".venv").join("bin");
+    let mut candidates = vec![current.clone()];
+    let mut dirs = vec![venv_bin.clone()];
+    dirs.extend(std::env::split_paths(&current));
+    if let Ok(joined) = std::env::join_paths(dirs) {
+        candidates.push(joined);
+    }
+    for path in candidates {
+        let works = Command::new(&cargo)
+            .args(["zigbuild", "--help"])
+            .env("PATH", &path)
+            .output()
+            .is_ok_and(|output| output.status.success());
+        // cargo-zigbuild finds zig as `zig` on PATH or as `python3 -m ziglang`.
+        let zig = ["zig", "python3"].iter().any(|tool| {
+            let mut probe = Command::new(tool);
+            if *tool == "zig" {
+                probe.arg("version");
+            } else {
+                probe.args(["-m", "ziglang", "version"]);
+            }
+            probe
+                .env("PATH", &path)
+                .output()
+                .is_ok_and(|output| output.status.success())
+        });
+        if works && zig {
+            return Ok(path);
+        }
+    }
+    Err(format!(
+        "building the .so for glibc {version} needs cargo-zigbuild and zig, found neither on PATH          nor in {}: run `bash scripts/setup.sh` (it installs both from PyPI into .venv,          requirements-interop.txt), or `cargo install --locked cargo-zigbuild` plus          `pip install ziglang`; or build for this machine's glibc only with          `cargo fmu --target-glibc host`",
+        venv_bin.display()
+    ))
 }
 
 fn build(layout: &Layout, options: &Options) -> Result<PathBuf, String> {
-    let (mut command, so_dir) = build_command(layout, options)?;
+    let mut command = build_command(layout, options);
+    if let Some(version) = &options.target_glibc {
+        command.env("PATH", zigbuild_path(layout, version)?);
+        fs::create_dir_all(&layout.target)
+            .map_err(|e| format!("cannot create {}: {e}", layout.target.display()))?;
+    }
     eprintln!("cargo fmu: {command:?}");
     let status = command
         .status()
@@ -250,7 +318,7 @@ fn build(layout: &Layout, options: &Options) -> Result<PathBuf, String> {
     if !status.success() {
         return Err(format!("building the FMU cdylibs failed ({status})"));
     }
-    Ok(so_dir)
+    Ok(so_dir(layout, options))
 }
 
 /// The defined dynamic symbols that are not `fmi2*`, from `nm -D --defined-only` output.
@@ -381,13 +449,7 @@ fn run(options: &Options) -> Result<(), String> {
     let so_dir = if options.build {
         build(&layout, options)?
     } else {
-        match &options.target_glibc {
-            Some(_) => layout
-                .target
-                .join("x86_64-unknown-linux-gnu")
-                .join("release"),
-            None => layout.target.join("release"),
-        }
+        so_dir(&layout, options)
     };
 
     let out_dir = options
@@ -654,8 +716,14 @@ mod tests {
             parse(&[])?,
             Options {
                 build: true,
+                target_glibc: Some("2.17".to_owned()),
                 ..Options::default()
             }
+        );
+        assert_eq!(parse(&["--target-glibc", "host"])?.target_glibc, None);
+        assert_eq!(
+            parse(&["--target-glibc", "2.28"])?.target_glibc.as_deref(),
+            Some("2.28")
         );
         let all = parse(&[
             "--update",
@@ -674,16 +742,59 @@ mod tests {
         Ok(())
     }
 
-    #[test]
-    fn build_command_is_the_release_build_of_both_cdylibs() -> Result<(), String> {
-        let layout = Layout::of_this_workspace();
-        let (command, so_dir) = build_command(&layout, &parse_options(Vec::new())?)?;
-        let args: Vec<String> = command
+    fn args_of(command: &Command) -> Vec<String> {
+        command
             .get_args()
             .map(|a| a.to_string_lossy().into_owned())
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn build_command_is_the_glibc_2_17_release_build_of_both_cdylibs() -> Result<(), String> {
+        let layout = Layout::of_this_workspace();
+        let options = parse_options(Vec::new())?;
+        let command = build_command(&layout, &options);
+        let manifest = layout
+            .root
+            .join("Cargo.toml")
+            .to_string_lossy()
+            .into_owned();
         assert_eq!(
-            args,
+            args_of(&command),
+            [
+                "zigbuild",
+                "--target",
+                "x86_64-unknown-linux-gnu.2.17",
+                "--manifest-path",
+                manifest.as_str(),
+                "--release",
+                "--lib",
+                "-p",
+                "fmu_plant",
+                "-p",
+                "fmu_controller"
+            ]
+        );
+        // not from the workspace root: see build_command
+        assert_eq!(command.get_current_dir(), Some(layout.target.as_path()));
+        assert_eq!(
+            so_dir(&layout, &options),
+            layout
+                .target
+                .join("x86_64-unknown-linux-gnu")
+                .join("release")
+        );
+        assert!(layout.root.join("Cargo.toml").exists());
+        Ok(())
+    }
+
+    #[test]
+    fn host_build_command_is_the_plain_release_build() -> Result<(), String> {
+        let layout = Layout::of_this_workspace();
+        let options = parse_options(["--target-glibc".to_owned(), "host".to_owned()])?;
+        let command = build_command(&layout, &options);
+        assert_eq!(
+            args_of(&command),
             [
                 "build",
                 "--release",
@@ -694,8 +805,8 @@ mod tests {
                 "fmu_controller"
             ]
         );
-        assert_eq!(so_dir, layout.target.join("release"));
-        assert!(layout.root.join("Cargo.toml").exists());
+        assert_eq!(command.get_current_dir(), Some(layout.root.as_path()));
+        assert_eq!(so_dir(&layout, &options), layout.target.join("release"));
         Ok(())
     }
 }
