@@ -162,9 +162,18 @@ pub struct ModelInfo {
 
 /// The FMI log categories both FMUs offer, with their descriptions.
 pub const LOG_CATEGORIES: [(&str, &str); 4] = [
-    ("logStatusError", "Calls that return fmi2Error or fmi2Fatal, with the reason"),
-    ("logStatusWarning", "Calls that return fmi2Warning, with the reason"),
-    ("logEvents", "Lifecycle: instantiation, initialization, reset, termination, FMU states"),
+    (
+        "logStatusError",
+        "Calls that return fmi2Error or fmi2Fatal, with the reason",
+    ),
+    (
+        "logStatusWarning",
+        "Calls that return fmi2Warning, with the reason",
+    ),
+    (
+        "logEvents",
+        "Lifecycle: instantiation, initialization, reset, termination, FMU states",
+    ),
     ("logAll", "Every call"),
 ];
 
@@ -219,12 +228,19 @@ impl<M> VariableTable<M> {
         set: Option<Setter<M, f64>>,
     ) -> Group<'_, M> {
         let first = self.variables.len();
-        self.push(name.to_owned(), causality, variability, description, 0, VariableType::Real {
+        self.push(
+            name.to_owned(),
+            causality,
+            variability,
+            description,
+            0,
+            VariableType::Real {
                 unit,
                 rule: ValueRule::Finite,
                 get,
                 set,
-            });
+            },
+        );
         self.group(first)
     }
 
@@ -270,7 +286,14 @@ impl<M> VariableTable<M> {
         set: Option<Setter<M, bool>>,
     ) -> Group<'_, M> {
         let first = self.variables.len();
-        self.push(name.to_owned(), causality, variability, description, 0, VariableType::Boolean { get, set });
+        self.push(
+            name.to_owned(),
+            causality,
+            variability,
+            description,
+            0,
+            VariableType::Boolean { get, set },
+        );
         self.group(first)
     }
 
@@ -287,12 +310,19 @@ impl<M> VariableTable<M> {
         set: Option<Setter<M, i32>>,
     ) -> Group<'_, M> {
         let first = self.variables.len();
-        self.push(name.to_owned(), causality, variability, description, 0, VariableType::Integer {
+        self.push(
+            name.to_owned(),
+            causality,
+            variability,
+            description,
+            0,
+            VariableType::Integer {
                 min: range.0,
                 max: range.1,
                 get,
                 set,
-            });
+            },
+        );
         self.group(first)
     }
 
