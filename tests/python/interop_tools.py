@@ -188,7 +188,7 @@ def run_libcosim(plant_fmu: str | Path, controller_fmu: str | Path, stop_time: f
         cols[col] = vals
     msg = "" if ok else f"simulate_until returned failure: {_cosim_error()}"
     reached = status.current_time / NS
-    return MasterRun("libcosim", package_version("libcosimpy"), cols, bool(ok) and abs(reached - stop_time) < 1e-9,
+    return MasterRun("libcosim", f"libcosimpy {package_version('libcosimpy')} (libcosim {_libcosim_version()})", cols, bool(ok) and abs(reached - stop_time) < 1e-9,
                      msg, wall, {"current_time": reached, "error_code": status.error_code, "state": status.state})
 
 
@@ -209,6 +209,20 @@ def _real_samples(observer, slave: int, vr: int, count: int) -> tuple[np.ndarray
     if n < 0:
         raise RuntimeError(f"libcosim: no samples of slave {slave} vr {vr}: {_cosim_error()}")
     return np.ctypeslib.as_array(times)[:n].copy(), np.ctypeslib.as_array(values)[:n].copy()
+
+
+def _libcosim_version() -> str:
+    import ctypes
+
+    from libcosimpy._internal import libcosimc
+
+    class Version(ctypes.Structure):
+        _fields_ = [("major", ctypes.c_int), ("minor", ctypes.c_int), ("patch", ctypes.c_int)]
+
+    fn = libcosimc().cosim_libcosim_version
+    fn.restype = Version
+    v = fn()
+    return f"{v.major}.{v.minor}.{v.patch}"
 
 
 def _cosim_error() -> str:
@@ -471,6 +485,10 @@ class StatusProbe:
     def behaviour(self) -> str:
         if self.calls_after == 0:
             return "not reached"
+        if self.status == 1 and self.advanced:
+            # the next (forwarded) step then fails on the time the shim did not advance: an
+            # artefact of the probe, not of the master
+            return "steps on (as it should)"
         if not self.advanced and self.retried_same_step <= 1:
             return "stops" + ("" if self.reported else " (silently)")
         if not self.advanced:
