@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
@@ -49,6 +50,22 @@ class MasterRun:
 
     def __getitem__(self, key: str) -> np.ndarray:
         return self.columns[key]
+
+
+@contextlib.contextmanager
+def private_tmp():
+    """Point ``tempfile`` at a fresh directory for the duration, and delete it afterwards:
+    fmpy extracts FMUs and SSP files with ``tempfile.mkdtemp`` and leaves them behind when a
+    run raises."""
+    import tempfile
+
+    old = tempfile.tempdir
+    with tempfile.TemporaryDirectory(prefix="interop_") as d:
+        tempfile.tempdir = d
+        try:
+            yield Path(d)
+        finally:
+            tempfile.tempdir = old
 
 
 def package_version(name: str) -> str:
@@ -394,8 +411,9 @@ def run_container(container_fmu: str | Path, stop_time: float = 10.0, step_size:
 
     t0 = _time.perf_counter()
     try:
-        res = fmpy.simulate_fmu(str(container_fmu), stop_time=stop_time, output_interval=step_size,
-                                output=list(CONTAINER_OUTPUTS))
+        with private_tmp():
+            res = fmpy.simulate_fmu(str(container_fmu), stop_time=stop_time, output_interval=step_size,
+                                    output=list(CONTAINER_OUTPUTS))
         ok, msg = True, ""
     except Exception as e:  # fmpy raises on a non-OK DoStep
         res, ok, msg = None, False, f"{type(e).__name__}: {e}"
@@ -447,8 +465,9 @@ def run_fmpy_alone(fmu: str | Path, stop_time: float = 0.1, step_size: float = 1
     names = dict(PLANT_SIGNALS) | dict(CONTROLLER_SIGNALS)
     t0 = _time.perf_counter()
     try:
-        res = fmpy.simulate_fmu(str(fmu), stop_time=stop_time, output_interval=step_size, input=signals,
-                                output=outputs)
+        with private_tmp():
+            res = fmpy.simulate_fmu(str(fmu), stop_time=stop_time, output_interval=step_size, input=signals,
+                                    output=outputs)
         ok, msg = True, ""
     except Exception as e:
         res, ok, msg = None, False, f"{type(e).__name__}: {e}"
@@ -575,7 +594,8 @@ def run_fmpy_ssp(ssp: str | Path, stop_time: float = 10.0, step_size: float = 1e
 
     t0 = _time.perf_counter()
     try:
-        res = simulate_ssp(str(ssp), stop_time=stop_time, step_size=step_size)
+        with private_tmp():
+            res = simulate_ssp(str(ssp), stop_time=stop_time, step_size=step_size)
         ok, msg = True, ""
     except Exception as e:
         res, ok, msg = None, False, f"{type(e).__name__}: {e}"

@@ -126,7 +126,7 @@ def test_fmpy_ssp_against_our_driver_differs_only_by_its_zero_start(fmpy_ssp_run
 def test_fmpy_ssp_default_step_fails_at_once(ssp_file: Path) -> None:
     from fmpy.ssp.simulation import simulate_ssp
 
-    with pytest.raises(Exception, match="fmi2DoStep"):
+    with it.private_tmp(), pytest.raises(Exception, match="fmi2DoStep"):
         simulate_ssp(str(ssp_file), stop_time=STOP)  # step = stop/100 = 0.1 s: joint 1 leaves its bounds
 
 
