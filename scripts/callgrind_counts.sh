@@ -3,6 +3,7 @@
 # (unlike wall time on a shared machine), so a regression shows as a number (BENCHMARKS.md).
 #
 #   bash scripts/callgrind_counts.sh [STEPS]     (default 100000: the whole of case 1)
+#   FMU_DIR=dir bash scripts/callgrind_counts.sh  (FMUs from dir instead of target/fmu)
 #
 # Runs benches/src/bin/callgrind_steps (case 1's closed loop over both FMUs' C ABI) for STEPS
 # communication steps and for 0 (the baseline: loading, instantiation, initialization), then
@@ -19,8 +20,9 @@ cd "$root"
 steps="${1:-100000}"
 
 command -v valgrind >/dev/null || { echo "callgrind_counts.sh: valgrind is not installed" >&2; exit 1; }
+fmu_dir="${FMU_DIR:-target/fmu}"
 for id in fmu_plant fmu_controller; do
-    [ -f "target/fmu/$id.fmu" ] || { echo "callgrind_counts.sh: target/fmu/$id.fmu missing: run cargo fmu" >&2; exit 1; }
+    [ -f "$fmu_dir/$id.fmu" ] || { echo "callgrind_counts.sh: $fmu_dir/$id.fmu missing: run cargo fmu" >&2; exit 1; }
 done
 cargo build --release --quiet -p fmu_benches --bin callgrind_steps
 harness=target/release/callgrind_steps
@@ -29,7 +31,7 @@ out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 
 for n in 0 "$steps"; do
-    valgrind --tool=callgrind --callgrind-out-file="$out/cg.$n" "$harness" --steps "$n" \
+    valgrind --tool=callgrind --callgrind-out-file="$out/cg.$n" "$harness" --steps "$n" --fmu-dir "$fmu_dir" \
         >"$out/stdout.$n" 2>"$out/valgrind.$n" || { cat "$out/valgrind.$n" >&2; exit 1; }
 done
 

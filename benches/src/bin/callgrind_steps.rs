@@ -3,7 +3,7 @@
 //! `--steps N` communication steps (0 for the baseline run). Prints the number of calls of each
 //! exported function it made, so that per-call instruction counts can be formed.
 //!
-//!     callgrind_steps --steps N
+//!     callgrind_steps --steps N [--fmu-dir DIR]     (default: target/fmu)
 
 use std::process::ExitCode;
 
@@ -13,6 +13,7 @@ use system_tests::scenario::Scenario;
 
 fn run() -> Result<(), String> {
     let mut steps = 100_000usize;
+    let mut fmu_dir = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -23,14 +24,23 @@ fn run() -> Result<(), String> {
                     .parse()
                     .map_err(|e| format!("--steps: {e}"))?
             }
+            "--fmu-dir" => {
+                fmu_dir = Some(std::path::PathBuf::from(
+                    args.next().ok_or("--fmu-dir needs a value")?,
+                ))
+            }
             other => return Err(format!("unknown argument `{other}`")),
         }
     }
     let scenario = Scenario::builtin("case1")?;
     let h = scenario.step_size;
     let stop = (steps as f64 * h).max(h);
-    let plant = Fmu::load(&packaged_fmu("fmu_plant")?)?;
-    let controller = Fmu::load(&packaged_fmu("fmu_controller")?)?;
+    let path = |id: &str| match &fmu_dir {
+        Some(dir) => Ok(dir.join(format!("{id}.fmu"))),
+        None => packaged_fmu(id),
+    };
+    let plant = Fmu::load(&path("fmu_plant")?)?;
+    let controller = Fmu::load(&path("fmu_controller")?)?;
     let mut lp = ThinLoop::new(&plant, &controller, &scenario, stop)?;
     lp.run(steps, h)?;
     println!(

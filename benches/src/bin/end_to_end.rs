@@ -20,6 +20,7 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, ChildStdout, Command, ExitCode, Stdio};
 
+use fmi::fmi2::instance::Common;
 use fmu_benches::fmi::{preload_global, Fmu};
 use fmu_benches::{median, packaged_fmu, repo_root, step_count, timed, ThinLoop};
 use system_tests::closed_loop::{
@@ -366,12 +367,19 @@ impl Bench {
         )
     }
 
-    fn fmi_crate_row(&self) -> Row<'static> {
-        let r = Row::new(
-            "b-fmi",
-            "(b) compiled master (Rust, `fmi` crate), our FMUs",
-            self.steps,
-        );
+    /// The compiled master of `system_tests::master` (the `fmi` crate's importer), as it is
+    /// (instantiated with loggingOn = true) or with logging limited to errors and warnings as
+    /// our Python driver does (`quiet`).
+    fn fmi_crate_row(&self, quiet: bool) -> Row<'static> {
+        let (key, label) = if quiet {
+            (
+                "b-fmi-quiet",
+                "(b) compiled master (Rust, `fmi` crate), logging off",
+            )
+        } else {
+            ("b-fmi", "(b) compiled master (Rust, `fmi` crate), our FMUs")
+        };
+        let r = Row::new(key, label, self.steps);
         let units = Unit::load("fmu_plant").and_then(|p| Ok((p, Unit::load("fmu_controller")?)));
         let (plant, controller) = match units {
             Ok(units) => units,
@@ -379,10 +387,23 @@ impl Bench {
         };
         let (steps, h, stop) = (self.steps, self.h, self.o.stop_time);
         let scenario = self.scenario.clone();
+        let note = if quiet {
+            "the same, then fmi2SetDebugLogging(logStatusError, logStatusWarning) on both"
+        } else {
+            "system_tests::master::ClosedLoop (measure, actuate, step_both); loggingOn = true"
+        };
         r.ready(
-            "system_tests::master::ClosedLoop (measure, actuate, step_both)",
+            note,
             Box::new(move || {
                 let mut lp = ClosedLoop::new(&plant, &controller, &scenario, stop)?;
+                if quiet {
+                    let categories = ["logStatusError", "logStatusWarning"];
+                    for instance in [&mut lp.plant, &mut lp.controller] {
+                        instance
+                            .set_debug_logging(true, &categories)
+                            .map_err(|e| format!("fmi2SetDebugLogging: {e}"))?;
+                    }
+                }
                 let (result, wall) = timed(|| -> Result<(), String> {
                     for k in 0..steps {
                         lp.measure()?;
@@ -450,7 +471,28 @@ impl Bench {
             ));
         }
         if self.wanted("b-fmi") {
-            rows.push(self.fmi_crate_row());
+            rows.push(self.fmi_crate_row(false));
+            rows.push(self.fmi_crate_row(true));
+        }
+        // An experiment hook: the thin master over FMUs packaged elsewhere (e.g. a branch with a
+        // runtime change; `:`-separated folders), measured in the same interleaved rounds.
+        if let Some(dirs) = std::env::var_os("FMU_BENCHES_ALT_FMU_DIR") {
+            for dir in std::env::split_paths(&dirs) {
+                // Rows live for the whole run: leaking their labels is fine.
+                let key: &'static str =
+                    Box::leak(format!("b-alt:{}", dir.display()).into_boxed_str());
+                let label: &'static str = Box::leak(
+                    format!("(b) compiled master (thin), FMUs of {}", dir.display())
+                        .into_boxed_str(),
+                );
+                rows.push(self.thin_row(
+                    key,
+                    label,
+                    Ok(dir.join("fmu_plant.fmu")),
+                    Ok(dir.join("fmu_controller.fmu")),
+                    "experiment: FMUs packaged from a modified tree (FMU_BENCHES_ALT_FMU_DIR)",
+                ));
+            }
         }
         let mocks = if ["b-c", "c-floor"].iter().any(|k| self.wanted(k)) {
             Some(self.mocks())
