@@ -331,6 +331,26 @@ type SetF = fn(&mut PlantFmu, usize, f64);
 /// name, unit, description, rule, getter, setter
 type ScalarParameter = (&'static str, Unit, &'static str, ValueRule, GetF, SetF);
 
+/// The `tau` outputs, K_N I, overflow for large enough finite K_N and I (both allowed by their
+/// rules): no output may be NaN or infinite (INTERFACE.md "Bad input"), so such a state is
+/// refused. `current` names I in the message (`"I0"` for the initial state, `"I"` otherwise).
+fn check_torques(params: &PlantParams, state: &PlantState, current: &str) -> Result<(), String> {
+    for i in 0..3 {
+        let tau = params.kn[i] * state.i[i];
+        if !tau.is_finite() {
+            return Err(format!(
+                "the motor torque tau[{j}] = KN[{j}]*{current}[{j}] = {tau} is not finite \
+                 (KN[{j}] = {kn}, {current}[{j}] = {current_value}: too large for floating-point \
+                 arithmetic)",
+                j = i + 1,
+                kn = params.kn[i],
+                current_value = state.i[i],
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl FmuModel for PlantFmu {
     fn table() -> &'static VariableTable<Self> {
         table()
@@ -342,6 +362,7 @@ impl FmuModel for PlantFmu {
             .and_then(|()| self.params.integrator.validate())
             .and_then(|()| validate_initial_state(&self.initial))
             .map_err(|e| ModelError::new(e.to_string()))?;
+        check_torques(&self.params, &self.initial, "I0").map_err(ModelError::new)?;
         self.state = self.initial;
         Ok(())
     }
@@ -351,13 +372,17 @@ impl FmuModel for PlantFmu {
         // whatever the initial-state parameters currently say.
         if phase == Phase::Initialization {
             self.state = self.initial;
+            check_torques(&self.params, &self.state, "I0").map_err(ModelError::new)?;
         }
         Ok(())
     }
 
     fn do_step(&mut self, time: f64, step_size: f64) -> Result<(), ModelError> {
-        self.state = step(&self.params, time, step_size, &self.state, &self.inputs)
+        let next = step(&self.params, time, step_size, &self.state, &self.inputs)
             .map_err(|e| ModelError::new(e.to_string()))?;
+        check_torques(&self.params, &next, "I")
+            .map_err(|e| ModelError::new(format!("at t = {} s {e}", time + step_size)))?;
+        self.state = next;
         Ok(())
     }
 }
