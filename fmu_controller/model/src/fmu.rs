@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::{
     advance_adaptation, builtin_reference, evaluate, reference_in_use, AdaptationMethod,
     AdaptiveState, ControllerOutput, ControllerParams, Measurement, Reference, ValueRule, Vec3,
-    ViolationPhase,
+    ViolationPhase, Weights,
 };
 
 /// Everything one controller instance holds. No heap data, so a copy for a transactional step
@@ -297,7 +297,7 @@ fn build_table() -> VariableTable<ControllerFmu> {
         Continuous,
         units::ONE,
         "Frobenius norm of the NN weights W1_hat (l x n)",
-        |m, _| m.adaptive.w1_norm(),
+        |m, _| frobenius_norm(&m.adaptive.w1),
         None,
     )
     .depends_on(Dependencies::Nothing);
@@ -307,7 +307,7 @@ fn build_table() -> VariableTable<ControllerFmu> {
         Continuous,
         units::ONE,
         "Frobenius norm of the NN weights W2_hat (l x n)",
-        |m, _| m.adaptive.w2_norm(),
+        |m, _| frobenius_norm(&m.adaptive.w2),
         None,
     )
     .depends_on(Dependencies::Nothing);
@@ -605,6 +605,43 @@ fn build_table() -> VariableTable<ControllerFmu> {
     t
 }
 
+/// ‖Ŵ‖ (Frobenius), the `W1_norm`/`W2_norm` outputs. The plain sum of squares overflows for
+/// elements above ~1e154 although the norm itself is representable up to ~3e307 (elements may
+/// be any finite value): then the norm is computed scaled by the largest element. The result is
+/// bit-equal to `Weights::norm` wherever that is finite.
+pub fn frobenius_norm(w: &Weights) -> f64 {
+    let plain = w.norm();
+    if plain.is_finite() || !w.iter().all(|x| x.is_finite()) {
+        return plain;
+    }
+    let scale = w.amax();
+    scale * (w / scale).norm()
+}
+
+/// The adaptive states are finite and their norms (outputs) representable: what a step must
+/// leave and the initial weights must give (no output may be NaN or infinite).
+fn check_adaptive(adaptive: &AdaptiveState) -> Result<(), String> {
+    for (name, w) in [("W1_hat", &adaptive.w1), ("W2_hat", &adaptive.w2)] {
+        if let Some(x) = w.iter().find(|x| !x.is_finite()) {
+            return Err(format!("an element of the NN weights {name} became {x}"));
+        }
+        let norm = frobenius_norm(w);
+        if !norm.is_finite() {
+            return Err(format!(
+                "the Frobenius norm of the NN weights {name} (largest element {}) is not \
+                 representable",
+                w.amax()
+            ));
+        }
+    }
+    for (name, v) in [("Dr_hat", &adaptive.dr), ("Da_hat", &adaptive.da)] {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!("{name}[{}] became {}", i + 1, v[i]));
+        }
+    }
+    Ok(())
+}
+
 impl ControllerFmu {
     fn phase_of(&self, time: f64) -> ViolationPhase {
         if time <= self.start_time {
@@ -626,6 +663,12 @@ impl FmuModel for ControllerFmu {
             .map_err(|e| ModelError::new(e.to_string()))?;
         self.start_time = start_time;
         self.adaptive = AdaptiveState::initial(&self.params);
+        check_adaptive(&self.adaptive).map_err(|e| {
+            ModelError::new(format!(
+                "initial weights W1_0 = {}, W2_0 = {}: {e}",
+                self.params.w1_0, self.params.w2_0
+            ))
+        })?;
         // Feasibility is not checked here: masters such as fmpy set the inputs only after
         // initialization (INTERFACE.md); it is checked whenever outputs are computed.
         Ok(())
@@ -636,6 +679,12 @@ impl FmuModel for ControllerFmu {
             // W1_0 ... may still change: the adaptive states are whatever they say.
             self.start_time = time;
             self.adaptive = AdaptiveState::initial(&self.params);
+            check_adaptive(&self.adaptive).map_err(|e| {
+                ModelError::new(format!(
+                    "initial weights W1_0 = {}, W2_0 = {}: {e}",
+                    self.params.w1_0, self.params.w2_0
+                ))
+            })?;
         }
         let reference = reference_in_use(&self.params, time, &self.external);
         self.output = evaluate(
@@ -649,9 +698,19 @@ impl FmuModel for ControllerFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, step_size: f64) -> Result<(), ModelError> {
+    fn do_step(&mut self, time: f64, step_size: f64) -> Result<(), ModelError> {
         // The runtime brought the outputs up to date at `time`: e2, e3, h1, h2 held over the step.
-        self.adaptive = advance_adaptation(&self.params, &self.adaptive, &self.output, step_size);
+        let next = advance_adaptation(&self.params, &self.adaptive, &self.output, step_size);
+        // Extreme gains (Gamma*, 1/sigma*) or step sizes can overflow the adaptive states; the
+        // step is then a failed computation (the runtime keeps the last good values).
+        check_adaptive(&next).map_err(|e| {
+            ModelError::new(format!(
+                "the adaptive states overflow over the step to t = {} s: {e} (check Gamma*, \
+                 sigma* and the step size for extreme magnitudes)",
+                time + step_size
+            ))
+        })?;
+        self.adaptive = next;
         Ok(())
     }
 }
