@@ -8,7 +8,7 @@ use model_description::{BaseType, Causality};
 
 use super::recorder::LogRecorder;
 use super::{Subject, VariableInfo};
-use crate::state::State;
+use crate::state::{Function, State};
 use crate::status::Status;
 
 /// A returned `fmi2Status` as a [`Status`] (a value outside the enum reads as `Fatal`, which no
@@ -475,6 +475,244 @@ impl<'s> Session<'s> {
     /// The raw handle, for calls the session has no method for.
     pub fn handle(&self) -> *mut c_void {
         self.c
+    }
+
+    /// fmi2SerializedFMUstateSize alone: the size, or the status of a refusal.
+    //
+    // The pointer goes to the FMU under test, whose part is to validate it; it is never
+    // dereferenced here.
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn serialized_size(&mut self, state: sys::fmi2FMUstate) -> Result<usize, Status> {
+        let mut size = 0usize;
+        // SAFETY: a live handle and a writable size; the state pointer is only passed on.
+        let result = status(unsafe {
+            (self.subject.api.serialized_fmu_state_size)(self.c, state, &mut size)
+        });
+        if result == Status::Ok {
+            Ok(size)
+        } else {
+            Err(result)
+        }
+    }
+
+    /// fmi2SerializeFMUstate alone, into a buffer of `size` bytes (any size: a wrong one must be
+    /// refused).
+    #[allow(clippy::not_unsafe_ptr_arg_deref)]
+    pub fn serialize_with_size(
+        &mut self,
+        state: sys::fmi2FMUstate,
+        size: usize,
+    ) -> Result<Vec<u8>, Status> {
+        let mut blob = vec![0u8; size];
+        // SAFETY: a live handle and a buffer of `size` writable bytes; the state pointer is only
+        // passed on.
+        let result = status(unsafe {
+            (self.subject.api.serialize_fmu_state)(self.c, state, blob.as_mut_ptr().cast(), size)
+        });
+        if result == Status::Ok {
+            Ok(blob)
+        } else {
+            Err(result)
+        }
+    }
+
+    /// Calls `function` on this instance the way a careless master might: every length argument
+    /// is `n`, and pointer argument `i` (counted from 0 in the C signature, without the
+    /// instance and the FMU-state values, which are always NULL) is NULL when bit `i` of `nulls` is set, else
+    /// a scratch array of `n` elements (zeros: value reference 0, 0.0, fmi2False; "logAll" for
+    /// categories; writable for out-parameters). Status functions ask their own status kind,
+    /// fmi2DoStep steps from the session's time by the subject's step size. `None` for the
+    /// functions without an instance or without a status (fmi2FreeInstance).
+    ///
+    /// For FMUs of this runtime only: its C boundary checks every pointer before use, and
+    /// refusing NULL with a positive length is what such a call tests.
+    pub fn call_with_nulls(&mut self, function: Function, n: usize, nulls: u8) -> Option<Status> {
+        fn pick<T>(nulls: u8, bit: u8, scratch: &mut [T]) -> *mut T {
+            if nulls & (1 << bit) != 0 {
+                ptr::null_mut()
+            } else {
+                scratch.as_mut_ptr()
+            }
+        }
+        let api = self.subject.api.clone();
+        let c = self.c;
+        let len = n.max(1);
+        let mut vrs = vec![0u32; len];
+        let mut reals = vec![0.0f64; len];
+        let mut ints = vec![0i32; len];
+        let mut bytes = vec![0u8; len];
+        let mut strings: Vec<sys::fmi2String> = vec![c"logAll".as_ptr(); len];
+        let mut vrs2 = vec![0u32; len];
+        let mut reals2 = vec![0.0f64; len];
+        let mut slot: sys::fmi2FMUstate = ptr::null_mut();
+        let mut size = 0usize;
+        let mut st: sys::fmi2Status = 0;
+        let mut real = 0.0f64;
+        let mut int = 0i32;
+        let mut string: sys::fmi2String = ptr::null();
+        let time = self.time;
+        let h = self.subject.step_size;
+        let slot_ptr = |nulls: u8, slot: &mut sys::fmi2FMUstate| {
+            if nulls & 1 != 0 {
+                ptr::null_mut()
+            } else {
+                slot as *mut sys::fmi2FMUstate
+            }
+        };
+        // SAFETY: every pointer passed is NULL or points to a live scratch buffer of at least
+        // `n` elements of the argument's type (writable for out-parameters, one element for the
+        // single out-parameters), so that a length of `n` never reaches past a buffer; string
+        // arrays hold valid NUL-terminated strings; `c` is the session's live handle. A NULL
+        // with a positive length is refused by this runtime before any dereference (the
+        // function's contract as documented in `fmi2::ffi`), which is what the call tests.
+        let result = unsafe {
+            match function {
+                Function::GetTypesPlatform | Function::GetVersion | Function::Instantiate => {
+                    return None
+                }
+                Function::FreeInstance => {
+                    self.free();
+                    return None;
+                }
+                Function::SetDebugLogging => {
+                    (api.set_debug_logging)(c, 1, n, pick(nulls, 0, &mut strings))
+                }
+                Function::SetupExperiment => (api.setup_experiment)(c, 0, 0.0, time, 0, 0.0),
+                Function::EnterInitializationMode => (api.enter_initialization_mode)(c),
+                Function::ExitInitializationMode => (api.exit_initialization_mode)(c),
+                Function::Terminate => (api.terminate)(c),
+                Function::Reset => (api.reset)(c),
+                Function::GetReal => {
+                    (api.get_real)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut reals))
+                }
+                Function::GetInteger => {
+                    (api.get_integer)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut ints))
+                }
+                Function::GetBoolean => {
+                    (api.get_boolean)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut ints))
+                }
+                Function::GetString => {
+                    (api.get_string)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut strings))
+                }
+                Function::SetReal => {
+                    (api.set_real)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut reals))
+                }
+                Function::SetInteger => {
+                    (api.set_integer)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut ints))
+                }
+                Function::SetBoolean => {
+                    (api.set_boolean)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut ints))
+                }
+                Function::SetString => {
+                    (api.set_string)(c, pick(nulls, 0, &mut vrs), n, pick(nulls, 1, &mut strings))
+                }
+                Function::GetFMUstate => (api.get_fmu_state)(c, slot_ptr(nulls, &mut slot)),
+                Function::SetFMUstate => (api.set_fmu_state)(c, ptr::null_mut()),
+                Function::FreeFMUstate => (api.free_fmu_state)(c, slot_ptr(nulls, &mut slot)),
+                Function::SerializedFMUstateSize => (api.serialized_fmu_state_size)(
+                    c,
+                    ptr::null_mut(),
+                    pick(nulls, 0, std::slice::from_mut(&mut size)),
+                ),
+                Function::SerializeFMUstate => (api.serialize_fmu_state)(
+                    c,
+                    ptr::null_mut(),
+                    pick(nulls, 0, &mut bytes).cast(),
+                    n,
+                ),
+                Function::DeSerializeFMUstate => (api.deserialize_fmu_state)(
+                    c,
+                    pick(nulls, 0, &mut bytes).cast_const().cast(),
+                    n,
+                    if nulls & 2 != 0 {
+                        ptr::null_mut()
+                    } else {
+                        &mut slot
+                    },
+                ),
+                Function::GetDirectionalDerivative => (api.get_directional_derivative)(
+                    c,
+                    pick(nulls, 0, &mut vrs),
+                    n,
+                    pick(nulls, 1, &mut vrs2),
+                    n,
+                    pick(nulls, 2, &mut reals),
+                    pick(nulls, 3, &mut reals2),
+                ),
+                Function::SetRealInputDerivatives => (api.set_real_input_derivatives)(
+                    c,
+                    pick(nulls, 0, &mut vrs),
+                    n,
+                    pick(nulls, 1, &mut ints),
+                    pick(nulls, 2, &mut reals),
+                ),
+                Function::GetRealOutputDerivatives => (api.get_real_output_derivatives)(
+                    c,
+                    pick(nulls, 0, &mut vrs),
+                    n,
+                    pick(nulls, 1, &mut ints),
+                    pick(nulls, 2, &mut reals),
+                ),
+                Function::DoStep => (api.do_step)(c, time, h, 0),
+                Function::CancelStep => (api.cancel_step)(c),
+                Function::GetStatus => (api.get_status)(
+                    c,
+                    sys::fmi2StatusKind_fmi2DoStepStatus,
+                    pick(nulls, 0, std::slice::from_mut(&mut st)),
+                ),
+                Function::GetRealStatus => (api.get_real_status)(
+                    c,
+                    sys::fmi2StatusKind_fmi2LastSuccessfulTime,
+                    pick(nulls, 0, std::slice::from_mut(&mut real)),
+                ),
+                Function::GetIntegerStatus => (api.get_integer_status)(
+                    c,
+                    sys::fmi2StatusKind_fmi2DoStepStatus,
+                    pick(nulls, 0, std::slice::from_mut(&mut int)),
+                ),
+                Function::GetBooleanStatus => (api.get_boolean_status)(
+                    c,
+                    sys::fmi2StatusKind_fmi2Terminated,
+                    pick(nulls, 0, std::slice::from_mut(&mut int)),
+                ),
+                Function::GetStringStatus => (api.get_string_status)(
+                    c,
+                    sys::fmi2StatusKind_fmi2PendingStatus,
+                    pick(nulls, 0, std::slice::from_mut(&mut string)),
+                ),
+            }
+        };
+        // An FMU state handed out here (fmi2GetFMUstate into the scratch slot) is freed with the
+        // instance.
+        Some(status(result))
+    }
+
+    /// fmi2GetStatus / fmi2GetRealStatus / fmi2GetIntegerStatus / fmi2GetBooleanStatus /
+    /// fmi2GetStringStatus with any `kind` (also values that are no fmi2StatusKind), into a
+    /// writable out-parameter. `None` for any other function.
+    pub fn status_query(
+        &mut self,
+        function: Function,
+        kind: sys::fmi2StatusKind,
+    ) -> Option<Status> {
+        let api = &self.subject.api;
+        let c = self.c;
+        let mut st: sys::fmi2Status = 0;
+        let mut real = 0.0f64;
+        let mut int = 0i32;
+        let mut string: sys::fmi2String = ptr::null();
+        // SAFETY: a live handle and a writable out-parameter of the function's type.
+        let result = unsafe {
+            match function {
+                Function::GetStatus => (api.get_status)(c, kind, &mut st),
+                Function::GetRealStatus => (api.get_real_status)(c, kind, &mut real),
+                Function::GetIntegerStatus => (api.get_integer_status)(c, kind, &mut int),
+                Function::GetBooleanStatus => (api.get_boolean_status)(c, kind, &mut int),
+                Function::GetStringStatus => (api.get_string_status)(c, kind, &mut string),
+                _ => return None,
+            }
+        };
+        Some(status(result))
     }
 }
 
