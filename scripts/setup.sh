@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Idempotent set-up of this project on a Debian machine (run as root, or with sudo at hand):
 #   - libclang-dev, which fmi-sys needs to generate its FMI bindings with bindgen, and a C
-#     compiler (fmi-sys compiles a small C file); installed only when missing;
+#     compiler (fmi-sys compiles a small C file); valgrind (the memory check); installed only
+#     when missing;
 #   - the Python environment .venv (Python >= 3.11) with the pinned requirements.txt (and
 #     requirements-bench.txt, requirements-interop.txt); pip runs only when a file changed since
 #     its last successful install;
@@ -36,6 +37,7 @@ if command -v dpkg-query >/dev/null 2>&1; then
     installed libclang-dev || missing+=(libclang-dev)
     command -v cc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
     command -v nm >/dev/null 2>&1 || missing+=(binutils)   # cargo fmu checks the export list
+    command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)   # scripts/valgrind_memory.sh
     installed libtbb12 || missing+=(libtbb12)             # ecospy's libecosc.so (interop tests)
 else
     say "not a Debian system: make sure libclang and a C compiler are installed"

@@ -39,6 +39,7 @@ step "cargo test" cargo test --workspace --profile test-opt
 step "clippy" cargo clippy --workspace --all-targets -- -D warnings
 step "rustfmt" cargo fmt --all --check
 step "pytest" pytest_step
+step "valgrind" bash scripts/valgrind_memory.sh
 # Benchmarks in smoke mode only (figures are for BENCHMARKS.md, not tests): each runs once.
 step "bench smoke" cargo bench --quiet -p fmu_benches --bench fmu_calls -- --test
 step "end-to-end smoke" cargo run --release --quiet -p fmu_benches --bin end_to_end -- --smoke

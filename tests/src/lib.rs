@@ -6,4 +6,5 @@ pub mod closed_loop;
 pub mod csv;
 pub mod golden;
 pub mod master;
+pub mod packaged;
 pub mod scenario;
