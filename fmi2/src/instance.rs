@@ -438,6 +438,13 @@ impl<M: FmuModel> Instance<M> {
                 "the step from {point} by {step} ends at a non-finite time"
             ));
         }
+        // A bad h, not a failed computation: at a large |t| a small h is lost to rounding.
+        if !(end > point) {
+            return refused(format!(
+                "communicationStepSize = {step} does not advance the time from \
+                 currentCommunicationPoint = {point} (t + h rounds to t)"
+            ));
+        }
         if let Some(stop) = self.core.stop_time {
             if !(end <= stop + time_tolerance(stop)) {
                 return refused(format!(

@@ -1574,6 +1574,36 @@ pub fn do_step_time_rule(subject: &Subject) -> Result<(), String> {
     if bounded.step_by(h) != Status::Error {
         failures.push("a step after reaching stopTime was accepted".into());
     }
+
+    // At a large time a small h is lost to rounding (t + h == t): a bad h, refused (the
+    // instance stays in StepComplete), not a failed computation.
+    let mut late = Session::new(subject)?;
+    expect(
+        late.setup(1e17, None),
+        Status::Ok,
+        "fmi2SetupExperiment(1e17)",
+    )?;
+    expect(
+        late.enter_initialization(),
+        Status::Ok,
+        "fmi2EnterInitializationMode",
+    )?;
+    expect(
+        late.exit_initialization(),
+        Status::Ok,
+        "fmi2ExitInitializationMode",
+    )?;
+    late.log.clear();
+    if late.step_by(h) != Status::Error || !late.log.contains(&["does not advance the time"]) {
+        failures.push(format!(
+            "a step that t + h rounds to t was not refused; log:\n{}",
+            late.log.dump()
+        ));
+    }
+    match late.reported_state() {
+        Ok(state) if state == "StepComplete" => {}
+        other => failures.push(format!("after a step lost to rounding: state {other:?}")),
+    }
     collect(failures)
 }
 
