@@ -16,7 +16,7 @@ A crash of the FMU kills the pytest process, which fails the run: no case may cr
 inside the Rust code (fmi2Fatal) cannot be provoked in the shipped FMUs; the runtime's own
 conformance suite checks it on its toy model (fmi2/tests/conformance_toy.rs).
 
-744 cases; `pytest tests/python/test_misuse.py --collect-only -q` counts them.
+746 cases; `pytest tests/python/test_misuse.py --collect-only -q` counts them.
 The wrong-state cases come from fmi2/src/state.rs (the FMI 2.0 CS table written out), so they
 follow the runtime's one table.
 """
@@ -801,6 +801,18 @@ def test_step_with_a_wrong_communication_point_or_step_size_is_refused(made, key
     assert inst.logged("fmi2DoStep:", needle), inst.dump()
     assert inst.reported_state() == "StepComplete" and snapshot(inst) == before
     assert inst.step(H) == OK
+
+
+@pytest.mark.parametrize("key", ["plant", "controller"])
+def test_step_lost_to_rounding_at_a_large_time_is_refused_not_failed(made, key):
+    """At t = 1e17 an h of 1e-4 does not change t: a bad h (refused), not a failed computation."""
+    inst = made(key)
+    inst.initialize(start=1e17)
+    inst.clear_log()
+    assert inst.step(H) == ERROR
+    assert inst.logged("fmi2DoStep: communicationStepSize = 0.0001 does not advance the time",
+                       "t + h rounds to t"), inst.dump()
+    assert inst.reported_state() == "StepComplete" and inst.last_successful_time() == 1e17
 
 
 # ---- 10. corrupted and truncated serialized states ---------------------------------------------------
