@@ -5,6 +5,7 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use fmi2::conformance::{Api, Subject};
 
@@ -14,8 +15,8 @@ use crate::master::fmu_path;
 pub const MODEL_IDENTIFIERS: [&str; 2] = ["fmu_plant", "fmu_controller"];
 
 /// Extracts `binaries/linux64/<id>.so` of `target/fmu/<id>.fmu` to `target/robustness/<id>.so`
-/// (written to a temporary name and renamed, so a library already loaded from that path by
-/// another process keeps its own file).
+/// (written to a name of its own, unique per process and call, and renamed, so that a library
+/// already loaded from that path, by another thread or process, keeps its own complete file).
 pub fn shared_library(model_identifier: &str) -> Result<PathBuf, String> {
     let fmu = fmu_path(model_identifier)?;
     let file = std::fs::File::open(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
@@ -32,7 +33,12 @@ pub fn shared_library(model_identifier: &str) -> Result<PathBuf, String> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/robustness");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let path = dir.join(format!("{model_identifier}.so"));
-    let partial = dir.join(format!("{model_identifier}.so.{}", std::process::id()));
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let partial = dir.join(format!(
+        "{model_identifier}.so.{}.{}",
+        std::process::id(),
+        CALLS.fetch_add(1, Ordering::Relaxed)
+    ));
     std::fs::write(&partial, bytes).map_err(|e| format!("{}: {e}", partial.display()))?;
     std::fs::rename(&partial, &path).map_err(|e| format!("{}: {e}", path.display()))?;
     Ok(path)
