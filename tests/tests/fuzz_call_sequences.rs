@@ -175,6 +175,9 @@ struct Outcome {
     freed: bool,
     /// fmi2GetReal(Ok) values.
     reals: Vec<f64>,
+    /// The arguments break a rule checked before anything is computed (a NaN or infinite
+    /// communication point, h not finite and > 0): the call may only be refused, never fail.
+    bad_arguments: bool,
     what: String,
 }
 
@@ -187,6 +190,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi2FMUst
         restored: None,
         freed: false,
         reals: Vec::new(),
+        bad_arguments: false,
         what,
     };
     // One call in four moves the instance on as a careful master would, so that sequences
@@ -260,11 +264,13 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi2FMUst
             if status == Status::Ok {
                 s.time = point + h;
             }
-            out(
+            let mut o = out(
                 Function::DoStep,
                 Some(status),
                 format!("fmi2DoStep({point}, {h})"),
-            )
+            );
+            o.bad_arguments = !(point.is_finite() && h > 0.0 && h.is_finite());
+            o
         }
         420..=549 => {
             let vrs = vr_list(rng, subject, BaseType::Real, true);
@@ -671,7 +677,13 @@ fn check(f: &mut Fuzzed<'_>, outcome: &Outcome, coverage: &mut Coverage) -> Resu
     if let Some(bad) = outcome.reals.iter().find(|v| !v.is_finite()) {
         return Err(format!("{what} in {state}: fmi2GetReal returned {bad}"));
     }
-    let possible = if allowed {
+    if outcome.bad_arguments && status != Status::Error {
+        return Err(format!(
+            "{what} in {state}: {} (bad arguments: fmi2Error)",
+            status.name()
+        ));
+    }
+    let possible = if allowed && !outcome.bad_arguments {
         next_states(function, state, status, outcome.restored)
     } else {
         vec![state]
