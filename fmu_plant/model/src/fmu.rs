@@ -14,6 +14,7 @@ use fmi2::model_description::{
 use fmi2::{FmuModel, ModelError, Phase};
 use serde::{Deserialize, Serialize};
 
+use crate::integrator::MAX_SUBSTEP_ATTEMPTS;
 use crate::{step, validate_initial_state, PlantInputs, PlantParams, PlantState, Vec3};
 
 /// Everything one plant instance holds: parameters, the initial state they give, the held
@@ -378,6 +379,18 @@ impl FmuModel for PlantFmu {
     }
 
     fn do_step(&mut self, time: f64, step_size: f64) -> Result<(), ModelError> {
+        // A step that needs more sub-steps of max_substep than the integrator's budget fails
+        // after the whole budget (a second or more, much longer with a subnormal max_substep):
+        // fail it at once, with the same outcome.
+        let needed = step_size / self.params.integrator.max_substep;
+        if needed > f64::from(MAX_SUBSTEP_ATTEMPTS) {
+            return Err(ModelError::new(format!(
+                "plant integration cannot cover h = {step_size} s from t = {time} s: it needs at \
+                 least {needed:.3e} sub-steps of max_substep = {:e} s, more than the \
+                 {MAX_SUBSTEP_ATTEMPTS} of one step (raise max_substep or use a shorter step)",
+                self.params.integrator.max_substep
+            )));
+        }
         let next = step(&self.params, time, step_size, &self.state, &self.inputs)
             .map_err(|e| ModelError::new(e.to_string()))?;
         check_torques(&self.params, &next, "I")
