@@ -17,7 +17,7 @@
 //! failure names the seed to rerun alone (`FUZZ_SEED=<seed> FUZZ_SEQUENCES=1`). Bounded for CI:
 //! `FUZZ_SEQUENCES` per FMU (default 10 000) within `FUZZ_SECONDS` per FMU (default 15); a longer
 //! run: `FUZZ_SEQUENCES=1000000 FUZZ_SECONDS=3600 cargo test --release --test
-//! fuzz_call_sequences -- --nocapture`.
+//! fuzz_call_sequences -- --nocapture`. `FUZZ_PRINT=1` prints every sequence's calls.
 #![allow(clippy::expect_used)] // test helpers: a failed expectation is the test failure
 
 use std::time::{Duration, Instant};
@@ -612,6 +612,8 @@ struct Coverage {
     states: std::collections::BTreeMap<&'static str, usize>,
     statuses: std::collections::BTreeMap<&'static str, usize>,
     refused_as_illegal: usize,
+    /// The slowest call: its duration, sequence seed and description.
+    slowest_call: (Duration, u64, String),
 }
 
 impl Coverage {
@@ -623,10 +625,14 @@ impl Coverage {
                 .join(", ")
         };
         format!(
-            "calls made in {}; statuses {}; {} calls the table forbids",
+            "calls made in {}; statuses {}; {} calls the table forbids; slowest call {:.3} s \
+             (seed {}): {}",
             join(&self.states),
             join(&self.statuses),
-            self.refused_as_illegal
+            self.refused_as_illegal,
+            self.slowest_call.0.as_secs_f64(),
+            self.slowest_call.1,
+            self.slowest_call.2
         )
     }
 }
@@ -723,7 +729,12 @@ fn run_sequence(
             fuzzed = Fuzzed::new(subject, &mut rng);
             history.push("(new instance)".into());
         }
+        let t0 = Instant::now();
         let outcome = random_call(&mut rng, &mut fuzzed, foreign);
+        let took = t0.elapsed();
+        if took > coverage.slowest_call.0 {
+            coverage.slowest_call = (took, seed, outcome.what.clone());
+        }
         calls += 1;
         history.push(format!(
             "{} -> {:?}",
@@ -739,6 +750,9 @@ fn run_sequence(
                 fuzzed.session.log.dump()
             ));
         }
+    }
+    if std::env::var_os("FUZZ_PRINT").is_some() {
+        println!("seed {seed}:\n  {}", history.join("\n  "));
     }
     // The bystander was not disturbed.
     if bystander.step() != Status::Ok {
