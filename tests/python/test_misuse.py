@@ -16,7 +16,7 @@ A crash of the FMU kills the pytest process, which fails the run: no case may cr
 inside the Rust code (fmi2Fatal) cannot be provoked in the shipped FMUs; the runtime's own
 conformance suite checks it on its toy model (fmi2/tests/conformance_toy.rs).
 
-746 cases; `pytest tests/python/test_misuse.py --collect-only -q` counts them.
+749 cases; `pytest tests/python/test_misuse.py --collect-only -q` counts them.
 The wrong-state cases come from fmi2/src/state.rs (the FMI 2.0 CS table written out), so they
 follow the runtime's one table.
 """
@@ -27,6 +27,7 @@ import ctypes as C
 import json
 import math
 import re
+import time
 from pathlib import Path
 
 import pytest
@@ -615,6 +616,24 @@ def test_failed_plant_step_is_refused_naming_joint_and_time_and_keeps_the_last_g
                        "the instance is now in the Error state"), inst.dump()
     assert inst.reported_state() == "Error"
     assert snapshot(inst)[1:] == good[1:], "the failed step changed a value (not transactional)"
+
+
+@pytest.mark.parametrize("max_substep", [1e-12, 1e-300, 5e-324])
+def test_step_beyond_the_sub_step_budget_fails_at_once_naming_max_substep(made, max_substep):
+    """max_substep > 0 is valid, but a step needing more than the integrator's 1e6 sub-steps
+    fails (it used to after the whole budget: seconds, 7 s with a subnormal max_substep)."""
+    inst = made("plant")
+    drive(inst, "InitializationMode")
+    assert inst.set(max_substep=max_substep) == OK
+    assert inst.exit() == OK
+    inst.clear_log()
+    started = time.perf_counter()
+    assert inst.step(H) == ERROR
+    assert time.perf_counter() - started < 0.2
+    assert inst.logged("fmi2DoStep", "plant integration cannot cover h = 0.0001 s from t = 0 s",
+                       f"max_substep = {max_substep!r} s",
+                       "raise max_substep"), inst.dump()
+    assert inst.reported_state() == "Error"
 
 
 def test_torque_overflow_of_valid_parameters_is_refused_at_exit_initialization(made):
