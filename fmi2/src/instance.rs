@@ -182,9 +182,11 @@ impl<M: FmuModel> Instance<M> {
             }
             Err(Fault::Failed(message)) => {
                 self.core.state = State::Error;
+                // The model's message is one or more sentences; the runtime adds its own.
+                let message = message.trim_end_matches(['.', ' ']);
                 self.logger.error(&format!(
-                    "{function}: {message}; the instance is now in the Error state (only fmi2Get*, \
-                     FMU states, fmi2Reset and fmi2FreeInstance are accepted)"
+                    "{function}: {message}. The instance is now in the Error state (only fmi2Get*, \
+                     FMU states, fmi2Reset and fmi2FreeInstance are accepted)."
                 ));
                 Status::Error
             }

@@ -613,7 +613,7 @@ def test_failed_plant_step_is_refused_naming_joint_and_time_and_keeps_the_last_g
     inst.clear_log()
     assert inst.step(h) == ERROR
     assert inst.logged(f"fmi2DoStep: the step from t = {rust_number(t)} with h = {rust_number(h)} failed:", *needles,
-                       "the instance is now in the Error state"), inst.dump()
+                       "The instance is now in the Error state"), inst.dump()
     assert inst.reported_state() == "Error"
     assert snapshot(inst)[1:] == good[1:], "the failed step changed a value (not transactional)"
 
