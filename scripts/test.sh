@@ -40,9 +40,10 @@ step "clippy" cargo clippy --workspace --all-targets -- -D warnings
 step "rustfmt" cargo fmt --all --check
 step "pytest" pytest_step
 step "valgrind" bash scripts/valgrind_memory.sh
-# Benchmarks in smoke mode only (figures are for BENCHMARKS.md, not tests): each runs once.
-step "bench smoke" cargo bench --quiet -p fmu_benches --bench fmu_calls -- --test
-step "end-to-end smoke" cargo run --release --quiet -p fmu_benches --bin end_to_end -- --smoke
+# Benchmarks in smoke mode only (figures are for BENCHMARKS.md, not tests): each runs once, built
+# with the tests' profile so that CI does not pay another fat-LTO build of the workspace.
+step "bench smoke" cargo bench --quiet --profile test-opt -p fmu_benches --bench fmu_calls -- --test
+step "end-to-end smoke" cargo run --profile test-opt --quiet -p fmu_benches --bin end_to_end -- --smoke
 
 echo
 if [ "${#failed[@]}" -gt 0 ]; then
