@@ -368,8 +368,8 @@ impl Bench {
     }
 
     /// The compiled master of `system_tests::master` (the `fmi` crate's importer), as it is
-    /// (instantiated with loggingOn = true) or with logging limited to errors and warnings as
-    /// our Python driver does (`quiet`).
+    /// (instantiated with loggingOn = true: the FMUs log every call through the crate's
+    /// logger) or with logging switched off after instantiation (`quiet`).
     fn fmi_crate_row(&self, quiet: bool) -> Row<'static> {
         let (key, label) = if quiet {
             (
@@ -388,7 +388,7 @@ impl Bench {
         let (steps, h, stop) = (self.steps, self.h, self.o.stop_time);
         let scenario = self.scenario.clone();
         let note = if quiet {
-            "the same, then fmi2SetDebugLogging(logStatusError, logStatusWarning) on both"
+            "the same, then fmi2SetDebugLogging(fmi2False, no categories) on both"
         } else {
             "system_tests::master::ClosedLoop (measure, actuate, step_both); loggingOn = true"
         };
@@ -397,10 +397,10 @@ impl Bench {
             Box::new(move || {
                 let mut lp = ClosedLoop::new(&plant, &controller, &scenario, stop)?;
                 if quiet {
-                    let categories = ["logStatusError", "logStatusWarning"];
+                    // nCategories = 0: every category off (the runtime still sends errors).
                     for instance in [&mut lp.plant, &mut lp.controller] {
                         instance
-                            .set_debug_logging(true, &categories)
+                            .set_debug_logging(false, &[])
                             .map_err(|e| format!("fmi2SetDebugLogging: {e}"))?;
                     }
                 }
