@@ -71,9 +71,11 @@ impl Unit {
             .collect()
     }
 
+    /// Instantiated with loggingOn = false: the FMUs then log only what they refuse or fail
+    /// (always logged), not every call (which would cost more than the model itself).
     pub fn instantiate(&self, name: &str) -> Result<InstanceCS, String> {
         self.import
-            .instantiate_cs(name, false, true)
+            .instantiate_cs(name, false, false)
             .map_err(|e| format!("fmi2Instantiate({name}): {e}"))
     }
 
