@@ -621,6 +621,17 @@ pub fn frobenius_norm(w: &Weights) -> f64 {
 /// The adaptive states are finite and their norms (outputs) representable: what a step must
 /// leave and the initial weights must give (no output may be NaN or infinite).
 fn check_adaptive(adaptive: &AdaptiveState) -> Result<(), String> {
+    // Fast path, taken on every step: a finite sum of the squares of all 66 values proves each
+    // element finite and both Frobenius norms representable (measured: 2 495 -> ~1 650
+    // instructions per controller fmi2DoStep, BENCHMARKS.md). The scan below only runs to name
+    // the culprit.
+    let sum_of_squares = adaptive.w1.norm_squared()
+        + adaptive.w2.norm_squared()
+        + adaptive.dr.norm_squared()
+        + adaptive.da.norm_squared();
+    if sum_of_squares.is_finite() {
+        return Ok(());
+    }
     for (name, w) in [("W1_hat", &adaptive.w1), ("W2_hat", &adaptive.w2)] {
         if let Some(x) = w.iter().find(|x| !x.is_finite()) {
             return Err(format!("an element of the NN weights {name} became {x}"));
