@@ -367,9 +367,9 @@ impl Bench {
         )
     }
 
-    /// The compiled master of `system_tests::master` (the `fmi` crate's importer), as it is
-    /// (instantiated with loggingOn = true: the FMUs log every call through the crate's
-    /// logger) or with logging switched off after instantiation (`quiet`).
+    /// The compiled master of `system_tests::master` (the `fmi` crate's importer), as it is or
+    /// with logging switched off after instantiation (`quiet`: with loggingOn = true the FMUs
+    /// log every call through the crate's logger, 1.6 µs per step before 4a7aa9b).
     fn fmi_crate_row(&self, quiet: bool) -> Row<'static> {
         let (key, label) = if quiet {
             (
@@ -390,7 +390,7 @@ impl Bench {
         let note = if quiet {
             "the same, then fmi2SetDebugLogging(fmi2False, no categories) on both"
         } else {
-            "system_tests::master::ClosedLoop (measure, actuate, step_both); loggingOn = true"
+            "system_tests::master::ClosedLoop (measure, actuate, step_both), as it instantiates"
         };
         r.ready(
             note,
