@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Neural adaptive barrier controller" guid="{d2a1f095-b6be-7ae2-6880-b18a77026fd3}" description="Neural adaptive tracking controller with tangent-type time-varying barrier Lyapunov functions, RBF networks and smooth input saturation for a 3-joint RRP arm driven by DC motors, eqs. (5)-(24) (MODEL.md section 2)" author="fmu-barrier-control project" version="0.1.0" generationTool="model_description 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="Neural adaptive barrier controller" guid="{c4473ce2-4e0b-0ba9-2e5f-405d11be209f}" description="Neural adaptive tracking controller with tangent-type time-varying barrier Lyapunov functions, RBF networks and smooth input saturation for a 3-joint RRP arm driven by DC motors, eqs. (5)-(24) and (33) of the paper" author="fmu-barrier-control project" version="0.1.0" generationTool="model_description 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_controller" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -333,123 +333,123 @@
     </ScalarVariable>
     <!-- index 72 -->
     <ScalarVariable name="k1[1]" valueReference="71" description="position-error gain k1, eq. (10), joint 1" causality="parameter" variability="tunable">
-      <Real unit="1/s" start="3.0"/>
+      <Real unit="1/s" min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 73 -->
     <ScalarVariable name="k1[2]" valueReference="72" description="position-error gain k1, eq. (10), joint 2" causality="parameter" variability="tunable">
-      <Real unit="1/s" start="3.0"/>
+      <Real unit="1/s" min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 74 -->
     <ScalarVariable name="k1[3]" valueReference="73" description="position-error gain k1, eq. (10), joint 3" causality="parameter" variability="tunable">
-      <Real unit="1/s" start="3.0"/>
+      <Real unit="1/s" min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 75 -->
     <ScalarVariable name="k2[1]" valueReference="74" description="velocity-error gain k2, eq. (16), joint 1" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 76 -->
     <ScalarVariable name="k2[2]" valueReference="75" description="velocity-error gain k2, eq. (16), joint 2" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 77 -->
     <ScalarVariable name="k2[3]" valueReference="76" description="velocity-error gain k2, eq. (16), joint 3" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 78 -->
     <ScalarVariable name="k3[1]" valueReference="77" description="current-error gain k3, eq. (20), joint 1" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 79 -->
     <ScalarVariable name="k3[2]" valueReference="78" description="current-error gain k3, eq. (20), joint 2" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 80 -->
     <ScalarVariable name="k3[3]" valueReference="79" description="current-error gain k3, eq. (20), joint 3" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 81 -->
     <ScalarVariable name="f_bar[1]" valueReference="80" description="friction bound f_bar, eq. (16), joint 1" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="2.0"/>
+      <Real unit="N.m" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 82 -->
     <ScalarVariable name="f_bar[2]" valueReference="81" description="friction bound f_bar, eq. (16), joint 2" causality="parameter" variability="tunable">
-      <Real unit="N.m" start="2.0"/>
+      <Real unit="N.m" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 83 -->
     <ScalarVariable name="f_bar[3]" valueReference="82" description="friction bound f_bar, eq. (16), joint 3" causality="parameter" variability="tunable">
-      <Real unit="N" start="1.0"/>
+      <Real unit="N" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 84 -->
     <ScalarVariable name="tau_M[1]" valueReference="83" description="limit of the desired current T_d, joint 1" causality="parameter" variability="tunable">
-      <Real unit="A" start="30.0"/>
+      <Real unit="A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 85 -->
     <ScalarVariable name="tau_M[2]" valueReference="84" description="limit of the desired current T_d, joint 2" causality="parameter" variability="tunable">
-      <Real unit="A" start="30.0"/>
+      <Real unit="A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 86 -->
     <ScalarVariable name="tau_M[3]" valueReference="85" description="limit of the desired current T_d, joint 3" causality="parameter" variability="tunable">
-      <Real unit="A" start="20.0"/>
+      <Real unit="A" min="0.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 87 -->
     <ScalarVariable name="u_M[1]" valueReference="86" description="limit of the voltage U, joint 1" causality="parameter" variability="tunable">
-      <Real unit="V" start="30.0"/>
+      <Real unit="V" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 88 -->
     <ScalarVariable name="u_M[2]" valueReference="87" description="limit of the voltage U, joint 2" causality="parameter" variability="tunable">
-      <Real unit="V" start="30.0"/>
+      <Real unit="V" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 89 -->
     <ScalarVariable name="u_M[3]" valueReference="88" description="limit of the voltage U, joint 3" causality="parameter" variability="tunable">
-      <Real unit="V" start="20.0"/>
+      <Real unit="V" min="0.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 90 -->
     <ScalarVariable name="Gamma1" valueReference="89" description="adaptation gain of W1_hat, eq. (24)" causality="parameter" variability="tunable">
-      <Real unit="1" start="100.0"/>
+      <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 91 -->
     <ScalarVariable name="Gamma2" valueReference="90" description="adaptation gain of W2_hat, eq. (24)" causality="parameter" variability="tunable">
-      <Real unit="1" start="100.0"/>
+      <Real unit="1" min="0.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 92 -->
     <ScalarVariable name="sigma1" valueReference="91" description="leakage of W1_hat, eq. (24)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.05"/>
+      <Real unit="1" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 93 -->
     <ScalarVariable name="sigma2" valueReference="92" description="leakage of W2_hat, eq. (24)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.05"/>
+      <Real unit="1" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 94 -->
     <ScalarVariable name="sigma_r" valueReference="93" description="leakage of D_r_hat, eq. (24)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.05"/>
+      <Real unit="1" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 95 -->
     <ScalarVariable name="sigma_a" valueReference="94" description="leakage of D_a_hat, eq. (24)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.05"/>
+      <Real unit="1" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 96 -->
     <ScalarVariable name="eta1" valueReference="95" description="smoothing width of tanh(e2/eta1), eq. (16)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.1"/>
+      <Real unit="1" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 97 -->
     <ScalarVariable name="eta2" valueReference="96" description="smoothing width of tanh(e2/eta2), eq. (16)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.1"/>
+      <Real unit="1" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 98 -->
     <ScalarVariable name="eta3" valueReference="97" description="smoothing width of tanh(e3/eta3), eq. (20)" causality="parameter" variability="tunable">
-      <Real unit="1" start="0.1"/>
+      <Real unit="1" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 99 -->
     <ScalarVariable name="KN[1]" valueReference="98" description="motor torque constant the controller assumes, joint 1" causality="parameter" variability="fixed">
-      <Real unit="N.m/A" start="30.0"/>
+      <Real unit="N.m/A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 100 -->
     <ScalarVariable name="KN[2]" valueReference="99" description="motor torque constant the controller assumes, joint 2" causality="parameter" variability="fixed">
-      <Real unit="N.m/A" start="30.0"/>
+      <Real unit="N.m/A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 101 -->
     <ScalarVariable name="KN[3]" valueReference="100" description="motor torque constant the controller assumes, joint 3" causality="parameter" variability="fixed">
-      <Real unit="N/A" start="30.0"/>
+      <Real unit="N/A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 102 -->
     <ScalarVariable name="nn_center_min" valueReference="101" description="first RBF centre (every component)" causality="parameter" variability="fixed">
@@ -461,7 +461,7 @@
     </ScalarVariable>
     <!-- index 104 -->
     <ScalarVariable name="nn_width" valueReference="103" description="RBF width psi: h_j = exp(-|Z - c_j|^2 / psi^2)" causality="parameter" variability="fixed">
-      <Real unit="1" start="10.0"/>
+      <Real unit="1" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 105 -->
     <ScalarVariable name="W1_0" valueReference="104" description="initial value of every element of W1_hat" causality="parameter" variability="fixed">
@@ -481,39 +481,39 @@
     </ScalarVariable>
     <!-- index 109 -->
     <ScalarVariable name="a_u[1]" valueReference="108" description="upper-bound decay amplitude of eq. (33): k_upper = a_u exp(-t) + x_d + a_o, joint 1" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 110 -->
     <ScalarVariable name="a_u[2]" valueReference="109" description="upper-bound decay amplitude of eq. (33): k_upper = a_u exp(-t) + x_d + a_o, joint 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.8"/>
+      <Real unit="rad" min="0.0" start="0.8"/>
     </ScalarVariable>
     <!-- index 111 -->
     <ScalarVariable name="a_u[3]" valueReference="110" description="upper-bound decay amplitude of eq. (33): k_upper = a_u exp(-t) + x_d + a_o, joint 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 112 -->
     <ScalarVariable name="a_l[1]" valueReference="111" description="lower-bound decay amplitude of eq. (33): k_lower = -a_l exp(-t) + x_d - a_o, joint 1" causality="parameter" variability="fixed">
-      <Real unit="rad" start="1.8"/>
+      <Real unit="rad" min="0.0" start="1.8"/>
     </ScalarVariable>
     <!-- index 113 -->
     <ScalarVariable name="a_l[2]" valueReference="112" description="lower-bound decay amplitude of eq. (33): k_lower = -a_l exp(-t) + x_d - a_o, joint 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 114 -->
     <ScalarVariable name="a_l[3]" valueReference="113" description="lower-bound decay amplitude of eq. (33): k_lower = -a_l exp(-t) + x_d - a_o, joint 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.6"/>
+      <Real unit="m" min="0.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 115 -->
     <ScalarVariable name="a_o[1]" valueReference="114" description="steady half-width of the bounds, eq. (33), joint 1" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.2"/>
+      <Real unit="rad" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 116 -->
     <ScalarVariable name="a_o[2]" valueReference="115" description="steady half-width of the bounds, eq. (33), joint 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.2"/>
+      <Real unit="rad" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 117 -->
     <ScalarVariable name="a_o[3]" valueReference="116" description="steady half-width of the bounds, eq. (33), joint 3" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.2"/>
+      <Real unit="m" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 118 -->
     <ScalarVariable name="traj_amp[1]" valueReference="117" description="built-in reference x_d = amp sin(freq t) exp(-decay t): amplitude, joint 1" causality="parameter" variability="fixed">
@@ -556,7 +556,7 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 128 -->
-    <ScalarVariable name="adaptation_method" valueReference="0" description="how the adaptive states advance over a step with the inputs held: 0 = exact solution of the held dynamics (default), 1 = explicit Euler at the step&apos;s start (as the golden co-simulation)" causality="parameter" variability="fixed">
+    <ScalarVariable name="adaptation_method" valueReference="0" description="how the adaptive states advance over a step with the inputs held: 0 = exact solution of the held dynamics (default), 1 = explicit Euler at the step&apos;s start" causality="parameter" variability="fixed">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
   </ModelVariables>
@@ -608,50 +608,50 @@
       <Unknown index="71" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
+      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89 96 97 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127"/>
+      <Unknown index="43" dependencies="10 118 121 124 127"/>
+      <Unknown index="44" dependencies="11 119 122 125 127"/>
+      <Unknown index="45" dependencies="12 120 123 126 127"/>
+      <Unknown index="46" dependencies="10 16 109 115 118 121 124 127"/>
+      <Unknown index="47" dependencies="11 17 110 116 119 122 125 127"/>
+      <Unknown index="48" dependencies="12 18 111 117 120 123 126 127"/>
+      <Unknown index="49" dependencies="10 19 112 115 118 121 124 127"/>
+      <Unknown index="50" dependencies="11 20 113 116 119 122 125 127"/>
+      <Unknown index="51" dependencies="12 21 114 117 120 123 126 127"/>
+      <Unknown index="52" dependencies="1 10 118 121 124 127"/>
+      <Unknown index="53" dependencies="2 11 119 122 125 127"/>
+      <Unknown index="54" dependencies="3 12 120 123 126 127"/>
+      <Unknown index="55" dependencies="1 4 10 13 16 19 22 25 72 109 112 115 118 121 124 127"/>
+      <Unknown index="56" dependencies="2 5 11 14 17 20 23 26 73 110 113 116 119 122 125 127"/>
+      <Unknown index="57" dependencies="3 6 12 15 18 21 24 27 74 111 114 117 120 123 126 127"/>
+      <Unknown index="58" dependencies="1 10 16 19 109 112 115 118 121 124 127"/>
+      <Unknown index="59" dependencies="2 11 17 20 110 113 116 119 122 125 127"/>
+      <Unknown index="60" dependencies="3 12 18 21 111 114 117 120 123 126 127"/>
+      <Unknown index="61" dependencies="1 10 13 16 19 22 25 72 109 112 115 118 121 124 127"/>
+      <Unknown index="62" dependencies="2 11 14 17 20 23 26 73 110 113 116 119 122 125 127"/>
+      <Unknown index="63" dependencies="3 12 15 18 21 24 27 74 111 114 117 120 123 126 127"/>
+      <Unknown index="64" dependencies="105"/>
+      <Unknown index="65" dependencies="106"/>
+      <Unknown index="66" dependencies="107"/>
+      <Unknown index="67" dependencies="107"/>
+      <Unknown index="68" dependencies="107"/>
+      <Unknown index="69" dependencies="108"/>
+      <Unknown index="70" dependencies="108"/>
+      <Unknown index="71" dependencies="108"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

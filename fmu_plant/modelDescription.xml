@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RRP manipulator with DC motors" guid="{8344e2ff-d418-9f2e-2630-119ca221f708}" description="Revolute-revolute-prismatic (Stanford-type) arm driven by three DC motors, with rigid-body and armature disturbances, joint friction and an external interaction force (MODEL.md section 1)" author="fmu-barrier-control project" version="0.1.0" generationTool="model_description 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RRP manipulator with DC motors" guid="{80cdeebe-c748-723c-f258-8245d5a1c387}" description="Revolute-revolute-prismatic (Stanford-type) arm driven by three DC motors, with rigid-body and armature disturbances, joint friction and an external interaction force (eqs. (1)-(2) and Section 4 of the paper)" author="fmu-barrier-control project" version="0.1.0" generationTool="model_description 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="fmu_plant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -139,75 +139,75 @@
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="m1" valueReference="18" description="mass of link 1 (vertical column; does not enter M, C, G)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="2.0"/>
+      <Real unit="kg" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="m2" valueReference="19" description="mass of link 2 (uniform thin rod)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="1.0"/>
+      <Real unit="kg" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="m3" valueReference="20" description="mass of the slider (point mass at r = L2 + q3)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="0.2"/>
+      <Real unit="kg" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="L1" valueReference="21" description="height of link 1 (does not enter M, C, G)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.35"/>
+      <Real unit="m" min="0.0" start="0.35"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="L2" valueReference="22" description="length of link 2" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.32"/>
+      <Real unit="m" min="0.0" start="0.32"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="g" valueReference="23" description="gravitational acceleration" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="R[1]" valueReference="24" description="armature resistance, joint 1" causality="parameter" variability="fixed">
-      <Real unit="Ohm" start="1.6"/>
+      <Real unit="Ohm" min="0.0" start="1.6"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="R[2]" valueReference="25" description="armature resistance, joint 2" causality="parameter" variability="fixed">
-      <Real unit="Ohm" start="1.6"/>
+      <Real unit="Ohm" min="0.0" start="1.6"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="R[3]" valueReference="26" description="armature resistance, joint 3" causality="parameter" variability="fixed">
-      <Real unit="Ohm" start="1.6"/>
+      <Real unit="Ohm" min="0.0" start="1.6"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="La[1]" valueReference="27" description="armature inductance, joint 1" causality="parameter" variability="fixed">
-      <Real unit="H" start="0.0048"/>
+      <Real unit="H" min="0.0" start="0.0048"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="La[2]" valueReference="28" description="armature inductance, joint 2" causality="parameter" variability="fixed">
-      <Real unit="H" start="0.0048"/>
+      <Real unit="H" min="0.0" start="0.0048"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="La[3]" valueReference="29" description="armature inductance, joint 3" causality="parameter" variability="fixed">
-      <Real unit="H" start="0.0048"/>
+      <Real unit="H" min="0.0" start="0.0048"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="Ke[1]" valueReference="30" description="back-EMF constant, joint 1" causality="parameter" variability="fixed">
-      <Real unit="V.s/rad" start="0.19"/>
+      <Real unit="V.s/rad" min="0.0" start="0.19"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="Ke[2]" valueReference="31" description="back-EMF constant, joint 2" causality="parameter" variability="fixed">
-      <Real unit="V.s/rad" start="0.19"/>
+      <Real unit="V.s/rad" min="0.0" start="0.19"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="Ke[3]" valueReference="32" description="back-EMF constant, joint 3" causality="parameter" variability="fixed">
-      <Real unit="V.s/m" start="0.19"/>
+      <Real unit="V.s/m" min="0.0" start="0.19"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="KN[1]" valueReference="33" description="torque constant, tau = KN I, joint 1" causality="parameter" variability="fixed">
-      <Real unit="N.m/A" start="30.0"/>
+      <Real unit="N.m/A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="KN[2]" valueReference="34" description="torque constant, tau = KN I, joint 2" causality="parameter" variability="fixed">
-      <Real unit="N.m/A" start="30.0"/>
+      <Real unit="N.m/A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="KN[3]" valueReference="35" description="torque constant, tau = KN I, joint 3" causality="parameter" variability="fixed">
-      <Real unit="N/A" start="30.0"/>
+      <Real unit="N/A" min="0.0" start="30.0"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable name="q0[1]" valueReference="36" description="initial joint position, joint 1" causality="parameter" variability="fixed">
@@ -215,7 +215,7 @@
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="q0[2]" valueReference="37" description="initial joint position, joint 2" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.8"/>
+      <Real unit="rad" min="-1.5707953267948966" max="1.5707953267948966" start="0.8"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="q0[3]" valueReference="38" description="initial joint position, joint 3" causality="parameter" variability="fixed">
@@ -259,15 +259,15 @@
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="rtol" valueReference="45" description="relative tolerance of the plant integrator&apos;s local error (1e-14 to 1e-2)" causality="parameter" variability="fixed">
-      <Real unit="1" start="1e-10"/>
+      <Real unit="1" min="1e-14" max="0.01" start="1e-10"/>
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="atol" valueReference="46" description="absolute tolerance of the plant integrator&apos;s local error, in the state&apos;s units" causality="parameter" variability="fixed">
-      <Real unit="1" start="1e-10"/>
+      <Real unit="1" min="0.0" start="1e-10"/>
     </ScalarVariable>
     <!-- index 51 -->
     <ScalarVariable name="max_substep" valueReference="47" description="largest integrator sub-step" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" min="0.0" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -286,18 +286,18 @@
       <Unknown index="18" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="12"/>
-      <Unknown index="13"/>
-      <Unknown index="14"/>
-      <Unknown index="15"/>
-      <Unknown index="16"/>
-      <Unknown index="17"/>
-      <Unknown index="18"/>
+      <Unknown index="7" dependencies="37"/>
+      <Unknown index="8" dependencies="38"/>
+      <Unknown index="9" dependencies="39"/>
+      <Unknown index="10" dependencies="40"/>
+      <Unknown index="11" dependencies="41"/>
+      <Unknown index="12" dependencies="42"/>
+      <Unknown index="13" dependencies="43"/>
+      <Unknown index="14" dependencies="44"/>
+      <Unknown index="15" dependencies="45"/>
+      <Unknown index="16" dependencies="34 43"/>
+      <Unknown index="17" dependencies="35 44"/>
+      <Unknown index="18" dependencies="36 45"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -19,13 +19,13 @@ use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use controller_model::fmu::ControllerFmu;
+use controller_fmu::ControllerFmu;
 use controller_model::{advance_adaptation, evaluate, reference_in_use, Measurement};
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmu_benches::fmi::{Fmu, Instance};
 use fmu_benches::{measured, packaged_fmu, per_joint, Replay};
 use nalgebra::Vector3;
-use plant_model::fmu::PlantFmu;
+use plant_fmu::PlantFmu;
 use plant_model::{PlantInputs, PlantState};
 use system_tests::closed_loop::{sampled_step, ClosedLoopSetup};
 use system_tests::scenario::Scenario;

@@ -6,10 +6,10 @@
 
 mod common;
 
-use controller_model::fmu::ControllerFmu;
+use controller_fmu::ControllerFmu;
 use fmu_benches::{measured, per_joint, Replay};
 
-fmi2::export_fmu!(controller_model::fmu::ControllerFmu);
+fmi2::export_fmu!(controller_fmu::ControllerFmu);
 
 #[global_allocator]
 static GLOBAL: common::Counting = common::Counting;
@@ -17,15 +17,15 @@ static GLOBAL: common::Counting = common::Counting;
 #[test]
 fn controller_hot_path_allocates_nothing() {
     let replay = Replay::case1(10.0).expect("the monolithic loop runs case 1");
-    let subject = fmi2::conformance::Subject::from_table(
-        fmi2::linked_api!(),
+    let subject = fmi2_conformance::Subject::from_table(
+        fmi2_conformance::linked_api!(),
         fmi2::guid::<ControllerFmu>(),
         <ControllerFmu as fmi2::FmuModel>::table(),
     );
     let inputs = common::vrs(&subject, &measured());
     let outputs = common::vrs(&subject, &per_joint("U"));
     let (allocations, last) = common::count_hot_loop::<ControllerFmu>(
-        fmi2::linked_api!(),
+        fmi2_conformance::linked_api!(),
         &inputs,
         &|k| replay.x[k].to_vec(),
         &outputs,

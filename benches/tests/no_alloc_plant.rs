@@ -7,9 +7,9 @@
 mod common;
 
 use fmu_benches::{measured, per_joint, Replay};
-use plant_model::fmu::PlantFmu;
+use plant_fmu::PlantFmu;
 
-fmi2::export_fmu!(plant_model::fmu::PlantFmu);
+fmi2::export_fmu!(plant_fmu::PlantFmu);
 
 #[global_allocator]
 static GLOBAL: common::Counting = common::Counting;
@@ -17,15 +17,15 @@ static GLOBAL: common::Counting = common::Counting;
 #[test]
 fn plant_hot_path_allocates_nothing() {
     let replay = Replay::case1(10.0).expect("the monolithic loop runs case 1");
-    let subject = fmi2::conformance::Subject::from_table(
-        fmi2::linked_api!(),
+    let subject = fmi2_conformance::Subject::from_table(
+        fmi2_conformance::linked_api!(),
         fmi2::guid::<PlantFmu>(),
         <PlantFmu as fmi2::FmuModel>::table(),
     );
     let inputs = common::vrs(&subject, &per_joint("U"));
     let outputs = common::vrs(&subject, &measured());
     let (allocations, last) = common::count_hot_loop::<PlantFmu>(
-        fmi2::linked_api!(),
+        fmi2_conformance::linked_api!(),
         &inputs,
         &|k| replay.u[k].to_vec(),
         &outputs,

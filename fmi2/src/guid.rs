@@ -1,10 +1,10 @@
 //! The GUID an FMU checks at fmi2Instantiate: the one of its generated `modelDescription.xml`
-//! (`model_description::writer::guid`, a hash of the description without its `guid`).
+//! (`model_description::guid::guid`, a hash of the description without its `guid`).
 
 use std::any::TypeId;
 use std::sync::{Mutex, OnceLock};
 
-use crate::model::FmuModel;
+use model_description::FmuModel;
 
 /// The GUID of model `M` (`"{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}"`), computed once per model
 /// type and process from its variable table.
@@ -22,7 +22,7 @@ pub fn guid<M: FmuModel>() -> &'static str {
         return guid;
     }
     let guid: &'static str =
-        Box::leak(model_description::writer::guid(M::table()).into_boxed_str());
+        Box::leak(model_description::guid::guid(M::table()).into_boxed_str());
     entries.push((key, guid));
     guid
 }

@@ -2,41 +2,27 @@
 //! variability and state, value rules, lazy outputs behind a dirty flag, transactional steps and
 //! FMU states. The C boundary (`ffi`) has already checked pointers and turned arrays into slices.
 //!
-//! Two kinds of fmi2Error (INTERFACE.md "Runtime rules"): a [`Fault::Refused`] call changes
-//! nothing; a [`Fault::Failed`] computation leaves the committed values as they were and puts
-//! the instance in the Error state.
+//! Two kinds of fmi2Error (docs/interface.md, "Runtime rules"): a [`Fault::Refused`] call
+//! changes nothing; a [`Fault::Failed`] computation leaves the committed values as they were and
+//! puts the instance in the Error state.
 
 use std::ffi::{c_void, CString};
-use std::fmt::Display;
 
-use model_description::{BaseType, Causality, Variability, Variable, VariableType};
+use fmu_runtime::fmu_state;
+use fmu_runtime::time_rule::{check_experiment, check_step};
+pub(crate) use fmu_runtime::{refused, Fault};
+use model_description::fmi2::Fmi2Scalar;
+use model_description::{
+    first_violation, BaseType, Causality, FmuModel, Phase, Value, Variability, Variable,
+};
 use serde::{Deserialize, Serialize};
 
-use crate::fmu_state;
 use crate::logger::{Category, Logger};
-use crate::model::{FmuModel, Phase};
 use crate::state::{Function, State};
 use crate::status::Status;
-
-/// Why a call returns fmi2Error.
-#[derive(Debug)]
-pub(crate) enum Fault {
-    /// Bad input or a call out of place: nothing changed, the instance stays usable.
-    Refused(String),
-    /// The model could not compute: the instance enters the Error state.
-    Failed(String),
-}
+use crate::values::BaseKind;
 
 pub(crate) type Outcome = Result<Status, Fault>;
-
-pub(crate) fn refused<T>(message: impl Into<String>) -> Result<T, Fault> {
-    Err(Fault::Refused(message.into()))
-}
-
-/// The tolerance of the time rule: 1e-9·max(1, |t|) (INTERFACE.md "Runtime rules").
-pub(crate) fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
 
 /// Everything an FMU state captures: the whole instance except its identity, logger and the
 /// FMU states it holds.
@@ -69,8 +55,8 @@ impl<M: FmuModel> Core<M> {
 /// An instance as the master holds it (behind `fmi2Component`).
 #[repr(C)]
 pub(crate) struct Instance<M: FmuModel> {
-    /// First field, so that a handle can be checked before anything else is read: [`Self::tag`]
-    /// while alive, 0 once freed.
+    /// First field, so that the model of a live instance can be checked before anything else is
+    /// read (a test process may link several models): [`Self::tag`].
     tag: usize,
     logger: Logger,
     guid: &'static str,
@@ -119,23 +105,9 @@ impl<M: FmuModel> Instance<M> {
         unsafe { std::ptr::addr_of!((*this).tag).read() }
     }
 
-    /// Clears the tag just before the instance is freed, so that a later call with the stale
-    /// handle is more likely to be caught (volatile: the store precedes a free and must stay).
-    ///
-    /// # Safety
-    /// `this` points to a live instance.
-    pub(crate) unsafe fn retire(this: *mut Self) {
-        // SAFETY: the caller's contract.
-        unsafe {
-            if (*this).logger.enabled(Category::Events) {
-                (*this).logger.emit(
-                    Status::Ok,
-                    Category::Events,
-                    "fmi2FreeInstance: instance freed",
-                );
-            }
-            std::ptr::addr_of_mut!((*this).tag).write_volatile(0);
-        }
+    /// Logs the end of the instance, just before it is freed.
+    pub(crate) fn retire(&self) {
+        self.event(|| "fmi2FreeInstance: instance freed".to_owned());
     }
 
     pub(crate) fn logger(&self) -> &Logger {
@@ -221,19 +193,7 @@ impl<M: FmuModel> Instance<M> {
     // ---- lifecycle -------------------------------------------------------------------------
 
     pub(crate) fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Outcome {
-        if !start_time.is_finite() {
-            return refused(format!("startTime = {start_time} must be finite"));
-        }
-        if let Some(stop) = stop_time {
-            if !stop.is_finite() {
-                return refused(format!("stopTime = {stop} must be finite"));
-            }
-            if stop < start_time {
-                return refused(format!(
-                    "stopTime = {stop} is before startTime = {start_time}"
-                ));
-            }
-        }
+        check_experiment(start_time, stop_time).map_err(Fault::Refused)?;
         self.core.start_time = start_time;
         self.core.time = start_time;
         self.core.stop_time = stop_time;
@@ -303,13 +263,19 @@ impl<M: FmuModel> Instance<M> {
 
     // ---- values ----------------------------------------------------------------------------
 
-    fn lookup(&self, base: BaseType, vr: u32) -> Result<&'static Variable<M>, Fault> {
-        match M::table().lookup(base, vr) {
-            Some(variable) => Ok(variable),
+    /// The variable, its element and its FMI 2.0 scalar behind value reference `vr`.
+    fn lookup(
+        &self,
+        base: BaseType,
+        vr: u32,
+    ) -> Result<(&'static Variable<M>, &'static Fmi2Scalar), Fault> {
+        let table = M::table();
+        match table.fmi2().lookup(base, vr) {
+            Some(scalar) => Ok((&table.variables()[scalar.variable], scalar)),
             None => refused(format!(
                 "value reference {vr} is not a{} {base:?} variable of {}",
                 if base == BaseType::Integer { "n" } else { "" },
-                M::table().info.model_identifier
+                table.info.model_identifier
             )),
         }
     }
@@ -340,37 +306,30 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2Get*: every value reference is checked before anything is computed or written.
-    pub(crate) fn get_values<T>(
-        &mut self,
-        base: BaseType,
-        vrs: &[u32],
-        values: &mut [T],
-        read: impl Fn(&VariableType<M>, &M, usize) -> Option<T>,
-    ) -> Outcome {
+    pub(crate) fn get_values<K: BaseKind>(&mut self, vrs: &[u32], values: &mut [K::C]) -> Outcome {
         let mut reads_output = false;
         for &vr in vrs {
-            reads_output |= self.lookup(base, vr)?.causality == Causality::Output;
+            reads_output |= self.lookup(K::BASE, vr)?.0.causality.is_output();
         }
         if reads_output {
             self.refresh_outputs()?;
         }
         for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
-            let variable = self.lookup(base, vr)?;
-            if let Some(read_value) = read(&variable.value_type, &self.core.model, variable.index) {
-                *value = read_value;
+            let (variable, scalar) = self.lookup(K::BASE, vr)?;
+            if let Some(read) = K::read(&variable.value, &self.core.model, scalar.element) {
+                *value = read;
             }
         }
         Ok(Status::Ok)
     }
 
     /// May `variable` be set now (FMI 2.0 section 4.2.4, fmi2Set* conditions)?
-    fn check_settable(&self, variable: &Variable<M>, has_setter: bool) -> Result<(), Fault> {
-        let name = &variable.name;
+    fn check_settable(&self, variable: &Variable<M>, name: &str) -> Result<(), Fault> {
         match variable.causality {
-            Causality::Output => refused(format!(
+            Causality::Output(_) => refused(format!(
                 "{name} is an output: outputs are computed by the FMU and cannot be set"
             )),
-            _ if !has_setter => refused(format!("{name} cannot be set")),
+            _ if !variable.value.has_setter() => refused(format!("{name} cannot be set")),
             Causality::Input => Ok(()),
             Causality::Parameter => match self.core.state {
                 State::Instantiated | State::InitializationMode => Ok(()),
@@ -384,30 +343,17 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2Set*: every (value reference, value) is checked first; a refused call sets nothing.
-    /// `check` returns the rule a value breaks.
-    pub(crate) fn set_values<T: Copy + Display>(
-        &mut self,
-        base: BaseType,
-        vrs: &[u32],
-        values: &[T],
-        check: impl Fn(&VariableType<M>, T) -> Result<(), String>,
-        write: impl Fn(&VariableType<M>, &mut M, usize, T),
-    ) -> Outcome {
+    pub(crate) fn set_values<K: BaseKind>(&mut self, vrs: &[u32], values: &[K::C]) -> Outcome {
         for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = self.lookup(base, vr)?;
-            self.check_settable(variable, has_setter(&variable.value_type))?;
-            if let Err(rule) = check(&variable.value_type, value) {
-                return refused(format!("{} = {value} refused: {rule}", variable.name));
+            let (variable, scalar) = self.lookup(K::BASE, vr)?;
+            self.check_settable(variable, &scalar.name)?;
+            if let Err(rule) = K::check(variable, scalar.element, &scalar.name, value) {
+                return refused(format!("{} = {value} refused: {rule}", scalar.name));
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = self.lookup(base, vr)?;
-            write(
-                &variable.value_type,
-                &mut self.core.model,
-                variable.index,
-                value,
-            );
+            let (variable, scalar) = self.lookup(K::BASE, vr)?;
+            K::write(&variable.value, &mut self.core.model, scalar.element, value);
         }
         if !vrs.is_empty() {
             self.core.dirty = true;
@@ -418,42 +364,10 @@ impl<M: FmuModel> Instance<M> {
     // ---- stepping --------------------------------------------------------------------------
 
     /// fmi2DoStep: the time rule, then the step on a copy, committed on success.
-    // `!(a <= b)` on purpose: it is true when either side is NaN.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub(crate) fn do_step(&mut self, point: f64, step: f64) -> Outcome {
         let time = self.core.time;
-        if !((point - time).abs() <= time_tolerance(time)) {
-            return refused(format!(
-                "currentCommunicationPoint = {point} is not the instance's time t = {time} \
-                 (tolerance 1e-9*max(1, |t|))"
-            ));
-        }
-        // Written so that NaN fails: `h <= 0` would let a NaN through.
-        if !(step > 0.0 && step.is_finite()) {
-            return refused(format!(
-                "communicationStepSize = {step} must be finite and > 0"
-            ));
-        }
-        let end = point + step;
-        if !end.is_finite() {
-            return refused(format!(
-                "the step from {point} by {step} ends at a non-finite time"
-            ));
-        }
-        // A bad h, not a failed computation: at a large |t| a small h is lost to rounding.
-        if !(end > point) {
-            return refused(format!(
-                "communicationStepSize = {step} does not advance the time from \
-                 currentCommunicationPoint = {point} (t + h rounds to t)"
-            ));
-        }
-        if let Some(stop) = self.core.stop_time {
-            if !(end <= stop + time_tolerance(stop)) {
-                return refused(format!(
-                    "the step from t = {point} by h = {step} would end at {end}, past stopTime = {stop}"
-                ));
-            }
-        }
+        let end =
+            check_step(time, self.core.stop_time, point, step).map_err(Fault::Refused)?;
         let mut next = self.core.model.clone();
         if self.core.dirty {
             if let Err(error) = next.update_outputs(time, Phase::Stepping) {
@@ -567,6 +481,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         Ok(fmu_state::encode(
+            fmu_state::FMI2,
             fmu_state::FORMAT_VERSION,
             self.guid,
             &payload,
@@ -583,7 +498,7 @@ impl<M: FmuModel> Instance<M> {
         if !existing.is_null() {
             self.owned_fmu_state(existing)?;
         }
-        let payload = match fmu_state::decode(blob, self.guid) {
+        let payload = match fmu_state::decode(blob, fmu_state::FMI2, self.guid) {
             Ok(payload) => payload,
             Err(message) => return refused(message),
         };
@@ -617,46 +532,27 @@ impl<M: FmuModel> Instance<M> {
                 return refused(format!("the FMU state has {name} = {value}"));
             }
         }
+        if let Some(broken) = first_violation(M::table(), &core.model) {
+            return refused(format!(
+                "the FMU state has {} = {}, which {}",
+                broken.variable, broken.value, broken.rule
+            ));
+        }
         for variable in M::table().variables() {
-            let settable = variable.causality != Causality::Output;
-            match &variable.value_type {
-                VariableType::Real { rule, get, .. } => {
-                    let value = get(&core.model, variable.index);
-                    let violation = if settable {
-                        rule.violation(value)
-                    } else if value.is_finite() {
-                        None
-                    } else {
-                        Some("must be finite".to_owned())
-                    };
-                    if let Some(rule) = violation {
-                        return refused(format!(
-                            "the FMU state has {} = {value}, which {rule}",
-                            variable.name
-                        ));
-                    }
+            let Value::Real { access, .. } = &variable.value else {
+                continue;
+            };
+            for element in 0..variable.elements() {
+                let value = (access.get)(&core.model, element);
+                if !value.is_finite() {
+                    return refused(format!(
+                        "the FMU state has {} = {value}, which must be finite",
+                        variable.element_name(element)
+                    ));
                 }
-                VariableType::Integer { min, max, get, .. } => {
-                    let value = get(&core.model, variable.index);
-                    if settable && !(*min..=*max).contains(&value) {
-                        return refused(format!(
-                            "the FMU state has {} = {value}, outside {min}..={max}",
-                            variable.name
-                        ));
-                    }
-                }
-                VariableType::Boolean { .. } => {}
             }
         }
         Ok(())
-    }
-}
-
-fn has_setter<M>(value_type: &VariableType<M>) -> bool {
-    match value_type {
-        VariableType::Real { set, .. } => set.is_some(),
-        VariableType::Integer { set, .. } => set.is_some(),
-        VariableType::Boolean { set, .. } => set.is_some(),
     }
 }
 

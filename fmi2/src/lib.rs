@@ -2,21 +2,17 @@
 #![allow(unsafe_code)]
 
 pub mod ffi;
-pub mod fmu_state;
 pub mod guid;
 mod instance;
 pub mod logger;
-pub mod model;
-mod panic;
 pub mod state;
 pub mod status;
-
-#[cfg(feature = "conformance")]
-pub mod conformance;
+mod values;
 
 pub use fmi_sys;
+pub use fmu_runtime;
 pub use guid::guid;
-pub use model::{FmuModel, ModelError, Phase};
 pub use model_description;
+pub use model_description::{FmuModel, ModelError, Phase};
 pub use state::{Function, State};
 pub use status::Status;

@@ -58,7 +58,7 @@ impl Category {
 
     /// The name in `<LogCategories>`.
     pub fn name(self) -> &'static str {
-        LOG_CATEGORIES[self as usize].0
+        LOG_CATEGORIES[self as usize].name
     }
 
     fn c_name(self) -> &'static CStr {

@@ -1,5 +1,5 @@
-//! `fmu_controller`: the controller of MODEL.md section 2, eqs. (5)-(24), as an FMI 2.0
-//! Co-Simulation FMU. The whole FMU is `controller_model::fmu::ControllerFmu` (its variable table
-//! and model); the runtime `fmi2` exports the C ABI for it.
+//! `fmu_controller`: the controller of docs/model.md section 2 as an FMI 2.0 Co-Simulation FMU.
+//! The whole FMU is `controller_fmu::ControllerFmu` (its variable table and model); the runtime
+//! `fmi2` exports the C ABI for it.
 
-fmi2::export_fmu!(controller_model::fmu::ControllerFmu);
+fmi2::export_fmu!(controller_fmu::ControllerFmu);

@@ -1,5 +1,7 @@
 //! The units the two FMUs use, with their SI base-unit exponents for `<UnitDefinitions>`.
 
+use crate::variable::PerElement;
+
 /// Exponents of the SI base units (and `rad`) of one unit, as FMI 2.0 `<BaseUnit>` writes them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct BaseUnit {
@@ -15,17 +17,26 @@ pub struct BaseUnit {
 pub struct Unit {
     pub name: &'static str,
     pub base: BaseUnit,
+    /// "1" only by convention: the quantity's true unit is mixed or undefined (a gain that
+    /// multiplies quantities of several units). FMI 2.0 writes "1"; FMI 3.0 declares no unit.
+    pub conventional: bool,
 }
 
 const fn unit(name: &'static str, kg: i8, m: i8, s: i8, a: i8, rad: i8) -> Unit {
     Unit {
         name,
         base: BaseUnit { kg, m, s, a, rad },
+        conventional: false,
     }
 }
 
-/// Dimensionless (gains, ratios, weights).
+/// Dimensionless (a ratio, a barrier coordinate, a relative tolerance).
 pub const ONE: Unit = unit("1", 0, 0, 0, 0, 0);
+/// "1" by convention for a gain or estimate whose true unit is mixed or undefined.
+pub const CONVENTIONAL_ONE: Unit = Unit {
+    conventional: true,
+    ..ONE
+};
 pub const SECOND: Unit = unit("s", 0, 0, 1, 0, 0);
 pub const PER_SECOND: Unit = unit("1/s", 0, 0, -1, 0, 0);
 pub const KILOGRAM: Unit = unit("kg", 1, 0, 0, 0, 0);
@@ -55,23 +66,17 @@ pub const NEWTON_METRE_PER_AMPERE: Unit = unit("N.m/A", 1, 2, -2, -1, 0);
 pub const NEWTON_PER_AMPERE: Unit = unit("N/A", 1, 1, -2, -1, 0);
 
 /// Per-joint units of the RRP arm: joints 1 and 2 revolute, joint 3 prismatic.
-pub type JointUnits = [Unit; 3];
-pub const JOINT_POSITION: JointUnits = [RADIAN, RADIAN, METRE];
-pub const JOINT_VELOCITY: JointUnits = [RADIAN_PER_SECOND, RADIAN_PER_SECOND, METRE_PER_SECOND];
-pub const JOINT_FORCE: JointUnits = [NEWTON_METRE, NEWTON_METRE, NEWTON];
-pub const JOINT_TORQUE_CONSTANT: JointUnits = [
+pub const JOINT_POSITION: PerElement<Unit> = PerElement::Joints([RADIAN, RADIAN, METRE]);
+pub const JOINT_VELOCITY: PerElement<Unit> =
+    PerElement::Joints([RADIAN_PER_SECOND, RADIAN_PER_SECOND, METRE_PER_SECOND]);
+pub const JOINT_FORCE: PerElement<Unit> = PerElement::Joints([NEWTON_METRE, NEWTON_METRE, NEWTON]);
+pub const JOINT_TORQUE_CONSTANT: PerElement<Unit> = PerElement::Joints([
     NEWTON_METRE_PER_AMPERE,
     NEWTON_METRE_PER_AMPERE,
     NEWTON_PER_AMPERE,
-];
-pub const JOINT_BACK_EMF_CONSTANT: JointUnits = [
+]);
+pub const JOINT_BACK_EMF_CONSTANT: PerElement<Unit> = PerElement::Joints([
     VOLT_SECOND_PER_RADIAN,
     VOLT_SECOND_PER_RADIAN,
     VOLT_SECOND_PER_METRE,
-];
-pub const EVERY_JOINT_AMPERE: JointUnits = [AMPERE; 3];
-pub const EVERY_JOINT_VOLT: JointUnits = [VOLT; 3];
-pub const EVERY_JOINT_OHM: JointUnits = [OHM; 3];
-pub const EVERY_JOINT_HENRY: JointUnits = [HENRY; 3];
-pub const EVERY_JOINT_ONE: JointUnits = [ONE; 3];
-pub const EVERY_JOINT_PER_SECOND: JointUnits = [PER_SECOND; 3];
+]);

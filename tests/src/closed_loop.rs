@@ -11,13 +11,13 @@
 //! Both take the same [`ClosedLoopSetup`] (the FMUs' own data, so a scenario means the same) and
 //! record the same [`Record`] at every `record_every` communication point.
 
-use controller_model::fmu::ControllerFmu;
+use controller_fmu::ControllerFmu;
 use controller_model::{
     adaptation_rates, advance_adaptation, evaluate, reference_in_use, AdaptiveState,
     ControllerOutput, Measurement, Weights, N_JOINTS, N_NODES,
 };
 use nalgebra::SVector;
-use plant_model::fmu::PlantFmu;
+use plant_fmu::PlantFmu;
 use plant_model::{derivative, step, IntegratorSettings, PlantInputs, PlantState};
 
 use crate::scenario::{apply, Scenario};
@@ -36,11 +36,11 @@ impl ClosedLoopSetup {
     /// variable tables.
     pub fn from_scenario(scenario: &Scenario) -> Result<Self, String> {
         let mut plant = PlantFmu::default();
-        apply(plant_model::fmu::table(), &scenario.plant, &mut plant)?;
+        apply(plant_fmu::table(), &scenario.plant, &mut plant)?;
         plant.state = plant.initial;
         let mut controller = ControllerFmu::default();
         apply(
-            controller_model::fmu::table(),
+            controller_fmu::table(),
             &scenario.controller,
             &mut controller,
         )?;

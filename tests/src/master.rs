@@ -11,7 +11,7 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::schema::ScalarVariableElement;
 use fmi::traits::FmiImport;
 
-use crate::scenario::Scenario;
+use crate::scenario::{assignments, Assignment, ScalarValue, Scenario};
 
 /// Where `cargo fmu` writes the FMUs.
 pub fn fmu_dir() -> PathBuf {
@@ -79,46 +79,34 @@ impl Unit {
             .map_err(|e| format!("fmi2Instantiate({name}): {e}"))
     }
 
-    /// Sets a scenario section's parameters on `instance` by name and type.
-    pub fn apply(
-        &self,
-        instance: &mut InstanceCS,
-        entries: &std::collections::BTreeMap<String, toml::Value>,
-    ) -> Result<(), String> {
-        for (key, value) in entries {
-            let scalars: Vec<(String, &toml::Value)> = match value {
-                toml::Value::Array(items) => items
-                    .iter()
-                    .enumerate()
-                    .map(|(i, v)| (format!("{key}[{}]", i + 1), v))
-                    .collect(),
-                v => vec![(key.clone(), v)],
+    /// Sets a scenario section's parameters ([`crate::scenario::assignments`]) on `instance`,
+    /// each by the value reference the packaged description gives its name.
+    pub fn apply(&self, instance: &mut InstanceCS, assignments: &[Assignment]) -> Result<(), String> {
+        for assignment in assignments {
+            let name = &assignment.name;
+            let variable = self
+                .import
+                .model_description()
+                .model_variable_by_name(name)
+                .map_err(|e| format!("{name}: {e}"))?;
+            let vr = [variable.value_reference];
+            let status = match (&variable.elem, assignment.value) {
+                (ScalarVariableElement::Real(_), ScalarValue::Real(x)) => instance.set_real(&vr, &[x]),
+                (ScalarVariableElement::Integer(_), ScalarValue::Integer(i)) => {
+                    let value = i32::try_from(i).map_err(|e| format!("{name}: {e}"))?;
+                    instance.set_integer(&vr, &[value])
+                }
+                (ScalarVariableElement::Boolean(_), ScalarValue::Boolean(b)) => {
+                    instance.set_boolean(&vr, &[i32::from(b)])
+                }
+                (_, value) => {
+                    return Err(format!(
+                        "{name}: the packaged description disagrees with the table on the type of \
+                         {value:?}"
+                    ))
+                }
             };
-            for (name, v) in scalars {
-                let variable = self
-                    .import
-                    .model_description()
-                    .model_variable_by_name(&name)
-                    .map_err(|e| format!("{name}: {e}"))?;
-                let vr = [variable.value_reference];
-                let status = match (&variable.elem, v) {
-                    (ScalarVariableElement::Real(_), toml::Value::Float(x)) => {
-                        instance.set_real(&vr, &[*x])
-                    }
-                    (ScalarVariableElement::Real(_), toml::Value::Integer(i)) => {
-                        instance.set_real(&vr, &[*i as f64])
-                    }
-                    (ScalarVariableElement::Integer(_), toml::Value::Integer(i)) => {
-                        let value = i32::try_from(*i).map_err(|e| format!("{name}: {e}"))?;
-                        instance.set_integer(&vr, &[value])
-                    }
-                    (ScalarVariableElement::Boolean(_), toml::Value::Boolean(b)) => {
-                        instance.set_boolean(&vr, &[i32::from(*b)])
-                    }
-                    _ => return Err(format!("{name}: value `{v}` has the wrong type")),
-                };
-                status.map_err(|e| format!("setting {name}: {e}"))?;
-            }
+            status.map_err(|e| format!("setting {name}: {e}"))?;
         }
         Ok(())
     }
@@ -160,9 +148,11 @@ impl ClosedLoop {
         let mut p = plant.instantiate("plant")?;
         let mut c = controller.instantiate("controller")?;
         let measured: Vec<String> = ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect();
+        let plant_assignments = assignments(plant_fmu::table(), &scenario.plant)?;
+        let controller_assignments = assignments(controller_fmu::table(), &scenario.controller)?;
         for (unit, instance, entries) in [
-            (plant, &mut p, &scenario.plant),
-            (controller, &mut c, &scenario.controller),
+            (plant, &mut p, &plant_assignments),
+            (controller, &mut c, &controller_assignments),
         ] {
             instance
                 .setup_experiment(None, 0.0, Some(stop_time))

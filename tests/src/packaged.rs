@@ -1,4 +1,4 @@
-//! The shipped binaries of the packaged FMUs as subjects of `fmi2::conformance`, for the
+//! The shipped binaries of the packaged FMUs as subjects of `fmi2_conformance`, for the
 //! robustness tests (fuzzing, concurrency) and the memory harness: `binaries/linux64/<id>.so`
 //! taken out of `target/fmu/<id>.fmu`, loaded with `dlopen`, described by the FMU's own variable
 //! table.
@@ -7,7 +7,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use fmi2::conformance::{Api, Subject};
+use fmi2_conformance::{Api, Subject};
 
 use crate::master::fmu_path;
 
@@ -51,13 +51,13 @@ pub fn subject(model_identifier: &str) -> Result<Subject, String> {
     match model_identifier {
         "fmu_plant" => Ok(Subject::from_table(
             api,
-            fmi2::guid::<plant_model::fmu::PlantFmu>(),
-            plant_model::fmu::table(),
+            fmi2::guid::<plant_fmu::PlantFmu>(),
+            plant_fmu::table(),
         )),
         "fmu_controller" => Ok(Subject::from_table(
             api,
-            fmi2::guid::<controller_model::fmu::ControllerFmu>(),
-            controller_model::fmu::table(),
+            fmi2::guid::<controller_fmu::ControllerFmu>(),
+            controller_fmu::table(),
         )),
         other => Err(format!("no FMU {other} in this workspace")),
     }

@@ -10,8 +10,8 @@
 
 use std::sync::Barrier;
 
-use fmi2::conformance::{expect, Session, Subject};
-use fmi2::model_description::BaseType;
+use fmi2_conformance::{expect, Session, Subject};
+use model_description::BaseType;
 use fmi2::{State, Status};
 use system_tests::packaged::subject;
 

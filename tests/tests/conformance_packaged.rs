@@ -6,8 +6,8 @@
 use std::io::Read;
 use std::path::PathBuf;
 
-use fmi2::conformance::{run_all, Api, Session, Subject};
-use fmi2::model_description::BaseType;
+use fmi2_conformance::{run_all, Api, Session, Subject};
+use model_description::BaseType;
 use fmi2::Status;
 use system_tests::master::fmu_path;
 
@@ -78,9 +78,9 @@ fn check(model_identifier: &str, guid: String, table_subject: impl FnOnce(Api, S
 fn plant_binary_passes_the_conformance_suite() {
     check(
         "fmu_plant",
-        fmi2::guid::<plant_model::fmu::PlantFmu>().to_owned(),
+        fmi2::guid::<plant_fmu::PlantFmu>().to_owned(),
         |api, guid| {
-            let mut subject = Subject::from_table(api, guid, plant_model::fmu::table());
+            let mut subject = Subject::from_table(api, guid, plant_fmu::table());
             subject.provoke_failure = Some(plant_singular);
             subject
         },
@@ -91,9 +91,9 @@ fn plant_binary_passes_the_conformance_suite() {
 fn controller_binary_passes_the_conformance_suite() {
     check(
         "fmu_controller",
-        fmi2::guid::<controller_model::fmu::ControllerFmu>().to_owned(),
+        fmi2::guid::<controller_fmu::ControllerFmu>().to_owned(),
         |api, guid| {
-            let mut subject = Subject::from_table(api, guid, controller_model::fmu::table());
+            let mut subject = Subject::from_table(api, guid, controller_fmu::table());
             subject.provoke_failure = Some(controller_out_of_bounds);
             subject
         },

@@ -22,9 +22,9 @@
 
 use std::time::{Duration, Instant};
 
-use fmi2::conformance::{Session, Subject};
+use fmi2_conformance::{Session, Subject};
 use fmi2::fmi_sys::fmi2 as sys;
-use fmi2::model_description::{BaseType, Causality};
+use model_description::{BaseType, Causality};
 use fmi2::state::{Function, State};
 use fmi2::Status;
 use rand::{RngExt, SeedableRng};

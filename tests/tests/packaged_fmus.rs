@@ -75,7 +75,7 @@ fn plant_fmu_steps_like_the_pure_model() {
         .iter()
         .flat_map(|b| plant.real_references(&per_joint(b)).expect("outputs"))
         .collect();
-    let model = plant_model::fmu::PlantFmu::default();
+    let model = plant_fmu::PlantFmu::default();
     let mut state = model.state;
     let h = 1e-4;
     for k in 0..2000 {

@@ -10,7 +10,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use fmi2::conformance::{Api, Session, Subject};
+use fmi2_conformance::{Api, Session, Subject};
 use fmi2::{FmuModel, State};
 
 /// Counts allocations and reallocations while [`COUNTING`] is on.
@@ -72,8 +72,8 @@ pub fn all_real_outputs(subject: &Subject) -> Vec<u32> {
         .variables
         .iter()
         .filter(|v| {
-            v.base == fmi2::model_description::BaseType::Real
-                && v.causality == fmi2::model_description::Causality::Output
+            v.base == model_description::BaseType::Real
+                && v.causality.is_output()
         })
         .map(|v| v.vr)
         .collect()

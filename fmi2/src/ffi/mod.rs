@@ -1,10 +1,12 @@
 //! The C boundary: one generic function per FMI 2.0 function, called by the shims that
 //! [`export_fmu!`](crate::export_fmu) emits (compiled once per model, not once per symbol).
 //!
-//! Every function with an instance argument goes through `guard`: NULL (or foreign) handle →
-//! `fmi2Error`; then, inside `catch_unwind`, the state check of [`crate::state::TABLE`], then the
-//! arguments (NULL only with a zero length), then the safe logic of `instance.rs`. A panic
-//! becomes `fmi2Fatal`, a log line, and a poisoned instance that accepts only fmi2FreeInstance.
+//! Every function with an instance argument goes through `guard`: a handle that is not a live
+//! instance of this library (NULL, freed, foreign, made up; checked in the registry of
+//! `fmu_runtime` without reading what it points to) → `fmi2Error`; then, inside
+//! `catch_unwind`, the state check of [`crate::state::TABLE`], then the arguments (NULL only
+//! with a zero length), then the safe logic of `instance.rs`. A panic becomes `fmi2Fatal`, a log
+//! line, and a poisoned instance that accepts only fmi2FreeInstance.
 //!
 //! Booleans from C: a `fmi2Boolean` *value* of a variable (fmi2SetBoolean) must be fmi2True (1)
 //! or fmi2False (0); anything else is refused naming the variable (it is almost always a wrong
@@ -14,7 +16,7 @@
 
 mod export;
 
-use std::ffi::{c_char, c_void, CStr};
+use std::ffi::{c_char, CStr};
 use std::ptr;
 
 use fmi_sys::fmi2 as sys;
@@ -22,29 +24,28 @@ pub use fmi_sys::fmi2::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };
-use model_description::{BaseType, VariableType};
+use fmu_runtime::c_args::{input, out_param, output};
+use fmu_runtime::guard::{guarded, install_hook};
+use fmu_runtime::registry;
+use model_description::FmuModel;
 
 use crate::guid::guid;
-use crate::instance::{refused, Fault, Instance, Outcome};
+use crate::instance::{refused, Instance, Outcome};
 use crate::logger::{log_without_instance, Category, Logger};
-use crate::model::FmuModel;
-use crate::panic::{guarded, install_hook};
 use crate::state::Function;
 use crate::status::Status;
+use crate::values::{BaseKind, Boolean, Integer, Real};
 
 // ---- helpers -------------------------------------------------------------------------------
 
-/// The instance behind a handle, if it is one of model `M` that is alive.
+/// The instance behind a handle, if it is a live instance of model `M` of this library.
 ///
 /// # Safety
-/// `c` is NULL or a handle returned by this library's fmi2Instantiate (the FMI contract).
+/// None beyond the FMI contract: a handle that the registry does not know is never read.
 unsafe fn instance_ptr<M: FmuModel>(c: fmi2Component) -> Option<*mut Instance<M>> {
-    let instance = c.cast::<Instance<M>>();
-    if instance.is_null() || !instance.is_aligned() {
-        return None;
-    }
-    // SAFETY: by the FMI contract `c` points to a live instance, whose first field is readable.
-    // The tag comparison is a best-effort diagnostic for a handle of another FMU or a freed one.
+    let instance = registry::lookup(c as usize)? as *mut Instance<M>;
+    // SAFETY: the registry holds only addresses of live instances (boxed in `instantiate`,
+    // unregistered before they are freed); their first field is the tag, whatever the model.
     let tag = unsafe { Instance::read_tag(instance) };
     (tag == Instance::<M>::tag()).then_some(instance)
 }
@@ -81,78 +82,6 @@ pub(crate) unsafe fn guard<M: FmuModel>(
             Status::Fatal.to_c()
         }
     }
-}
-
-/// A C input array as a slice: NULL is accepted only when `len` is 0.
-///
-/// # Safety
-/// When `len > 0` and `data` is not NULL, `data` points to `len` initialized values that stay
-/// valid and unmodified for `'a`.
-unsafe fn input<'a, T>(data: *const T, len: usize, what: &str) -> Result<&'a [T], Fault> {
-    if len == 0 {
-        return Ok(&[]);
-    }
-    if data.is_null() {
-        return refused(format!("{what} is NULL with a length of {len}"));
-    }
-    if !data.is_aligned() {
-        return refused(format!("{what} ({data:p}) is not aligned"));
-    }
-    if len > isize::MAX as usize / size_of::<T>().max(1) {
-        return refused(format!("{what}: length {len} is impossible"));
-    }
-    // SAFETY: non-NULL, aligned, size checked; validity for `len` values is the caller's part.
-    Ok(unsafe { std::slice::from_raw_parts(data, len) })
-}
-
-/// A C output array as a slice (NULL only when `len` is 0), refused when it overlaps `other`
-/// (the `vr` array), so that the two slices never alias.
-///
-/// # Safety
-/// When `len > 0` and `data` is not NULL, `data` points to `len` writable values valid for `'a`
-/// and not otherwise accessed meanwhile.
-unsafe fn output<'a, T>(
-    data: *mut T,
-    len: usize,
-    what: &str,
-    other: &[u32],
-) -> Result<&'a mut [T], Fault> {
-    if len == 0 {
-        return Ok(&mut []);
-    }
-    if data.is_null() {
-        return refused(format!("{what} is NULL with a length of {len}"));
-    }
-    if !data.is_aligned() {
-        return refused(format!("{what} ({data:p}) is not aligned"));
-    }
-    if len > isize::MAX as usize / size_of::<T>().max(1) {
-        return refused(format!("{what}: length {len} is impossible"));
-    }
-    let start = data as usize;
-    let end = start + len * size_of::<T>();
-    let other_start = other.as_ptr() as usize;
-    let other_end = other_start + size_of_val(other);
-    if !other.is_empty() && start < other_end && other_start < end {
-        return refused(format!("{what} overlaps the vr array"));
-    }
-    // SAFETY: non-NULL, aligned, size checked, disjoint from `other`; validity is the caller's.
-    Ok(unsafe { std::slice::from_raw_parts_mut(data, len) })
-}
-
-/// A C out-parameter (`T*`) as a reference; NULL refused.
-///
-/// # Safety
-/// A non-NULL `data` points to a writable `T` valid for `'a`.
-unsafe fn out_param<'a, T>(data: *mut T, what: &str) -> Result<&'a mut T, Fault> {
-    if data.is_null() {
-        return refused(format!("{what} is NULL"));
-    }
-    if !data.is_aligned() {
-        return refused(format!("{what} ({data:p}) is not aligned"));
-    }
-    // SAFETY: non-NULL and aligned; validity is the caller's part.
-    Ok(unsafe { &mut *data })
 }
 
 /// Refuses any String value reference: these FMUs have no String variable.
@@ -297,7 +226,19 @@ pub unsafe fn instantiate<M: FmuModel>(
                 ),
             );
         }
-        Box::into_raw(Box::new(instance)).cast::<c_void>()
+        let address = Box::into_raw(Box::new(instance));
+        match registry::register(address as usize) {
+            Some(handle) => handle as fmi2Component,
+            None => {
+                // SAFETY: `address` came from `Box::into_raw` just above and was not handed out.
+                drop(unsafe { Box::from_raw(address) });
+                refuse(&format!(
+                    "{} instances of this FMU are alive in this process already: free some \
+                     with fmi2FreeInstance first",
+                    registry::CAPACITY
+                ))
+            }
+        }
     });
     match result {
         Ok(handle) => handle,
@@ -333,11 +274,14 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
             ));
             return;
         }
-        // SAFETY: the handle came from `Box::into_raw` in `instantiate` and is freed once: the
-        // master does not use it afterwards (FMI contract), and the tag is cleared first.
-        unsafe {
-            Instance::retire(instance);
-            drop(Box::from_raw(instance));
+        // SAFETY: as above.
+        unsafe { &*instance }.retire();
+        // Unregistered before it is freed, and only once: a second fmi2FreeInstance with the
+        // same handle finds nothing and touches nothing.
+        if registry::unregister(c as usize).is_some() {
+            // SAFETY: the address came from `Box::into_raw` in `instantiate`, and the registry
+            // hands it out to one unregister only.
+            drop(unsafe { Box::from_raw(instance) });
         }
     });
 }
@@ -400,92 +344,90 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
 
 // ---- get / set -----------------------------------------------------------------------------
 
-/// fmi2GetReal.
+/// fmi2Get{Real,Integer,Boolean}: the arrays checked, then [`Instance::get_values`].
 ///
 /// # Safety
 /// The FMI 2.0 contract: `vr` and `value` hold `nvr` elements (NULL allowed when `nvr` is 0).
+pub(crate) unsafe fn get_values<M: FmuModel, K: BaseKind>(
+    c: fmi2Component,
+    function: Function,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut K::C,
+) -> fmi2Status {
+    let body = |instance: &mut Instance<M>| {
+        // SAFETY: the arrays hold `nvr` elements (caller's contract).
+        let (vrs, values) = unsafe {
+            let vrs = input(vr, nvr, "vr")?;
+            (vrs, output(value, nvr, "value", vrs)?)
+        };
+        instance.get_values::<K>(vrs, values)
+    };
+    // SAFETY: forwarded from the caller.
+    unsafe { guard::<M>(c, function, body) }
+}
+
+/// fmi2Set{Real,Integer,Boolean}: the arrays checked, then [`Instance::set_values`] (NaN,
+/// infinities and rule violations refused, naming the variable).
+///
+/// # Safety
+/// As [`get_values`].
+pub(crate) unsafe fn set_values<M: FmuModel, K: BaseKind>(
+    c: fmi2Component,
+    function: Function,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const K::C,
+) -> fmi2Status {
+    let body = |instance: &mut Instance<M>| {
+        // SAFETY: the arrays hold `nvr` elements (caller's contract).
+        let (vrs, values) = unsafe { (input(vr, nvr, "vr")?, input(value, nvr, "value")?) };
+        instance.set_values::<K>(vrs, values)
+    };
+    // SAFETY: forwarded from the caller.
+    unsafe { guard::<M>(c, function, body) }
+}
+
+/// fmi2GetReal.
+///
+/// # Safety
+/// As [`get_values`].
 pub unsafe fn get_real<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    let body =
-        |instance: &mut Instance<M>| {
-            // SAFETY: the arrays hold `nvr` elements (caller's contract).
-            let (vrs, values) = unsafe {
-                let vrs = input(vr, nvr, "vr")?;
-                (vrs, output(value, nvr, "value", vrs)?)
-            };
-            instance.get_values(BaseType::Real, vrs, values, |value_type, model, index| {
-                match value_type {
-                    VariableType::Real { get, .. } => Some(get(model, index)),
-                    _ => None,
-                }
-            })
-        };
     // SAFETY: forwarded from the caller.
-    unsafe { guard::<M>(c, Function::GetReal, body) }
+    unsafe { get_values::<M, Real>(c, Function::GetReal, vr, nvr, value) }
 }
 
 /// fmi2GetInteger.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_values`].
 pub unsafe fn get_integer<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    let body = |instance: &mut Instance<M>| {
-        // SAFETY: the arrays hold `nvr` elements (caller's contract).
-        let (vrs, values) = unsafe {
-            let vrs = input(vr, nvr, "vr")?;
-            (vrs, output(value, nvr, "value", vrs)?)
-        };
-        instance.get_values(
-            BaseType::Integer,
-            vrs,
-            values,
-            |value_type, model, index| match value_type {
-                VariableType::Integer { get, .. } => Some(get(model, index)),
-                _ => None,
-            },
-        )
-    };
     // SAFETY: forwarded from the caller.
-    unsafe { guard::<M>(c, Function::GetInteger, body) }
+    unsafe { get_values::<M, Integer>(c, Function::GetInteger, vr, nvr, value) }
 }
 
 /// fmi2GetBoolean: writes fmi2True (1) or fmi2False (0).
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_values`].
 pub unsafe fn get_boolean<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    let body = |instance: &mut Instance<M>| {
-        // SAFETY: the arrays hold `nvr` elements (caller's contract).
-        let (vrs, values) = unsafe {
-            let vrs = input(vr, nvr, "vr")?;
-            (vrs, output(value, nvr, "value", vrs)?)
-        };
-        instance.get_values(
-            BaseType::Boolean,
-            vrs,
-            values,
-            |value_type, model, index| match value_type {
-                VariableType::Boolean { get, .. } => Some(fmi2Boolean::from(get(model, index))),
-                _ => None,
-            },
-        )
-    };
     // SAFETY: forwarded from the caller.
-    unsafe { guard::<M>(c, Function::GetBoolean, body) }
+    unsafe { get_values::<M, Boolean>(c, Function::GetBoolean, vr, nvr, value) }
 }
 
 /// fmi2GetString: these FMUs have no String variable, so only `nvr = 0` succeeds.
@@ -511,102 +453,46 @@ pub unsafe fn get_string<M: FmuModel>(
     unsafe { guard::<M>(c, Function::GetString, body) }
 }
 
-/// fmi2SetReal: NaN, infinities and value-rule violations refused, naming the variable.
+/// fmi2SetReal.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_values`].
 pub unsafe fn set_real<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    let body = |instance: &mut Instance<M>| {
-        // SAFETY: the arrays hold `nvr` elements (caller's contract).
-        let (vrs, values) = unsafe { (input(vr, nvr, "vr")?, input(value, nvr, "value")?) };
-        instance.set_values(
-            BaseType::Real,
-            vrs,
-            values,
-            |value_type, value| match value_type {
-                VariableType::Real { rule, .. } => rule.violation(value).map_or(Ok(()), Err),
-                _ => Ok(()),
-            },
-            |value_type, model, index, value| {
-                if let VariableType::Real { set: Some(set), .. } = value_type {
-                    set(model, index, value);
-                }
-            },
-        )
-    };
     // SAFETY: forwarded from the caller.
-    unsafe { guard::<M>(c, Function::SetReal, body) }
+    unsafe { set_values::<M, Real>(c, Function::SetReal, vr, nvr, value) }
 }
 
-/// fmi2SetInteger: values outside the variable's range refused.
+/// fmi2SetInteger.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_values`].
 pub unsafe fn set_integer<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    let body = |instance: &mut Instance<M>| {
-        // SAFETY: the arrays hold `nvr` elements (caller's contract).
-        let (vrs, values) = unsafe { (input(vr, nvr, "vr")?, input(value, nvr, "value")?) };
-        instance.set_values(
-            BaseType::Integer,
-            vrs,
-            values,
-            |value_type, value| match value_type {
-                VariableType::Integer { min, max, .. } if !(*min..=*max).contains(&value) => {
-                    Err(format!("must be in {min}..={max}"))
-                }
-                _ => Ok(()),
-            },
-            |value_type, model, index, value| {
-                if let VariableType::Integer { set: Some(set), .. } = value_type {
-                    set(model, index, value);
-                }
-            },
-        )
-    };
     // SAFETY: forwarded from the caller.
-    unsafe { guard::<M>(c, Function::SetInteger, body) }
+    unsafe { set_values::<M, Integer>(c, Function::SetInteger, vr, nvr, value) }
 }
 
-/// fmi2SetBoolean: a value other than fmi2True (1) or fmi2False (0) is refused.
+/// fmi2SetBoolean.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_values`].
 pub unsafe fn set_boolean<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    let body = |instance: &mut Instance<M>| {
-        // SAFETY: the arrays hold `nvr` elements (caller's contract).
-        let (vrs, values) = unsafe { (input(vr, nvr, "vr")?, input(value, nvr, "value")?) };
-        instance.set_values(
-            BaseType::Boolean,
-            vrs,
-            values,
-            |_, value| match value {
-                0 | 1 => Ok(()),
-                _ => Err("an fmi2Boolean must be fmi2True (1) or fmi2False (0)".to_owned()),
-            },
-            |value_type, model, index, value| {
-                if let VariableType::Boolean { set: Some(set), .. } = value_type {
-                    set(model, index, value != 0);
-                }
-            },
-        )
-    };
     // SAFETY: forwarded from the caller.
-    unsafe { guard::<M>(c, Function::SetBoolean, body) }
+    unsafe { set_values::<M, Boolean>(c, Function::SetBoolean, vr, nvr, value) }
 }
 
 /// fmi2SetString: only `nvr = 0` succeeds.

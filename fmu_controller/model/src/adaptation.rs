@@ -1,54 +1,9 @@
 //! The adaptive states Ŵ1, Ŵ2, D̂_r, D̂_a and their laws, eq. (24) (MODEL.md 2.7), with the
 //! integration over one communication step.
 
-use serde::{Deserialize, Serialize};
-
-use crate::control::ControllerOutput;
 use crate::params::{AdaptationMethod, ControllerParams};
+use crate::signals::{AdaptiveState, ControllerOutput};
 use crate::{Vec3, Weights};
-
-/// The controller's internal state: the NN weights and the disturbance-bound estimates.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct AdaptiveState {
-    /// Ŵ1 ∈ R^{l×n}, column i = Ŵ1_i (eq. (17)).
-    pub w1: Weights,
-    /// Ŵ2 ∈ R^{l×n}, column i = Ŵ2_i (eq. (21)).
-    pub w2: Weights,
-    /// D̂_r, estimate of the bound D_r (eq. (17)).
-    pub dr: Vec3,
-    /// D̂_a, estimate of the bound D_a (eq. (21)).
-    pub da: Vec3,
-}
-
-impl AdaptiveState {
-    /// Every element at its start value `W1_0`, `W2_0`, `Dr_0`, `Da_0` (0.1 by default).
-    pub fn initial(p: &ControllerParams) -> Self {
-        AdaptiveState {
-            w1: Weights::repeat(p.w1_0),
-            w2: Weights::repeat(p.w2_0),
-            dr: Vec3::repeat(p.dr_0),
-            da: Vec3::repeat(p.da_0),
-        }
-    }
-
-    /// ‖Ŵ1‖, Frobenius norm (the `W1_norm` output).
-    pub fn w1_norm(&self) -> f64 {
-        self.w1.norm()
-    }
-
-    /// ‖Ŵ2‖, Frobenius norm (the `W2_norm` output).
-    pub fn w2_norm(&self) -> f64 {
-        self.w2.norm()
-    }
-
-    /// Whether every element is finite (an FMU state or a step result can be checked with it).
-    pub fn is_finite(&self) -> bool {
-        self.w1.iter().all(|x| x.is_finite())
-            && self.w2.iter().all(|x| x.is_finite())
-            && self.dr.iter().all(|x| x.is_finite())
-            && self.da.iter().all(|x| x.is_finite())
-    }
-}
 
 /// The forcing terms of (24), i.e. the rates without the σ-modification:
 /// (h1 e2ᵀ, h2 e3ᵀ as l×n matrices, e2 ∘ tanh(e2/η1), e3 ∘ tanh(e3/η3)); the tanh values are
@@ -140,4 +95,52 @@ pub fn advance_adaptation(
             }
         }
     }
+}
+
+/// ‖Ŵ‖ (Frobenius), the `W1_norm`/`W2_norm` outputs. The plain sum of squares overflows for
+/// elements above ~1e154 although the norm itself is representable up to ~3e307 (elements may
+/// be any finite value): then the norm is computed scaled by the largest element. The result is
+/// bit-equal to `Weights::norm` wherever that is finite.
+pub fn frobenius_norm(w: &Weights) -> f64 {
+    let plain = w.norm();
+    if plain.is_finite() || !w.iter().all(|x| x.is_finite()) {
+        return plain;
+    }
+    let scale = w.amax();
+    scale * (w / scale).norm()
+}
+
+/// `Ok` when every adaptive state is finite and both weight norms (outputs) are representable:
+/// what a step must leave and the initial weights must give, since no output may be NaN or
+/// infinite. The `Err` names the culprit.
+pub fn check_representable(adaptive: &AdaptiveState) -> Result<(), String> {
+    // Taken on every step: a finite sum of the squares of all 66 values proves each element
+    // finite and both Frobenius norms representable, so the element scan below runs only to
+    // name the culprit.
+    let sum_of_squares = adaptive.w1.norm_squared()
+        + adaptive.w2.norm_squared()
+        + adaptive.dr.norm_squared()
+        + adaptive.da.norm_squared();
+    if sum_of_squares.is_finite() {
+        return Ok(());
+    }
+    for (name, w) in [("W1_hat", &adaptive.w1), ("W2_hat", &adaptive.w2)] {
+        if let Some(x) = w.iter().find(|x| !x.is_finite()) {
+            return Err(format!("an element of the NN weights {name} became {x}"));
+        }
+        let norm = frobenius_norm(w);
+        if !norm.is_finite() {
+            return Err(format!(
+                "the Frobenius norm of the NN weights {name} (largest element {}) is not \
+                 representable",
+                w.amax()
+            ));
+        }
+    }
+    for (name, v) in [("Dr_hat", &adaptive.dr), ("Da_hat", &adaptive.da)] {
+        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!("{name}[{}] became {}", i + 1, v[i]));
+        }
+    }
+    Ok(())
 }

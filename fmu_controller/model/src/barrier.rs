@@ -19,6 +19,19 @@ pub struct BarrierDistances {
     pub lower_rate: Vec3,
 }
 
+impl BarrierDistances {
+    /// The barrier distances of docs/model.md §2.1: k_m = k̄_o − x_d, k_n = x_d − k̲_o (both
+    /// positive when the reference lies inside its bounds) and their rates.
+    pub fn of(r: &Reference) -> BarrierDistances {
+        BarrierDistances {
+            upper: r.k_upper - r.x_d,
+            lower: r.x_d - r.k_lower,
+            upper_rate: r.k_upper_dot - r.x_d_dot,
+            lower_rate: r.x_d_dot - r.k_lower_dot,
+        }
+    }
+}
+
 /// (k_b, k̇_b) of eqs. (5)–(6): k_b = k_m if e1 > 0, else k_n (μ(0) = 0: e1 = 0 uses k_n).
 #[inline]
 pub fn active_barrier(e1: f64, k_m: f64, k_m_dot: f64, k_n: f64, k_n_dot: f64) -> (f64, f64) {
@@ -156,7 +169,7 @@ pub(crate) fn is_positive(x: f64) -> bool {
 /// `None` when a joint is on or outside its bounds (|ξ| ≥ 1, where V1 is infinite) or the bounds
 /// do not enclose the reference.
 pub fn barrier_lyapunov(q: &Vec3, r: &Reference) -> Option<f64> {
-    let d = r.barrier_distances();
+    let d = BarrierDistances::of(r);
     let mut v1 = 0.0;
     for i in 0..N_JOINTS {
         if !(is_positive(d.upper[i]) && is_positive(d.lower[i])) {

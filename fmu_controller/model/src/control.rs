@@ -2,9 +2,7 @@
 //! (20)–(21) (MODEL.md 2.2–2.5).
 
 use nalgebra::SVector;
-use serde::{Deserialize, Serialize};
 
-use crate::adaptation::AdaptiveState;
 use crate::barrier::{
     active_barrier, barrier_coordinate, is_positive, is_strictly_inside, BarrierTrig,
 };
@@ -12,56 +10,8 @@ use crate::error::{ConstraintViolation, ViolationKind};
 use crate::params::ControllerParams;
 use crate::rbf::rbf_basis;
 use crate::reference::Reference;
-use crate::{Basis, Vec3, N_JOINTS};
-
-/// The measured plant outputs the controller reads.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Measurement {
-    /// q = x1, joint positions (rad, joint 3 m).
-    pub q: Vec3,
-    /// q̇ = x2, joint velocities.
-    pub qd: Vec3,
-    /// I = x3, armature currents (A).
-    pub i: Vec3,
-}
-
-/// Everything the controller computes at one instant; all values finite.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
-pub struct ControllerOutput {
-    /// U = u_M ∘ tanh(u/u_M), the saturated voltage sent to the plant (Remark 5).
-    pub u_sat: Vec3,
-    /// u, the unsaturated voltage, eq. (20).
-    pub u: Vec3,
-    /// τ_d, the desired current, eq. (16).
-    pub tau_d: Vec3,
-    /// T_d = τ_M ∘ tanh(τ_d/τ_M), its saturated value.
-    pub t_d: Vec3,
-    /// e1 = q − x_d.
-    pub e1: Vec3,
-    /// e2 = q̇ − α.
-    pub e2: Vec3,
-    /// e3 = I − T_d.
-    pub e3: Vec3,
-    /// ξ, the barrier coordinate, eq. (6).
-    pub xi: Vec3,
-    /// α, the virtual velocity, eq. (10).
-    pub alpha: Vec3,
-    /// x_d in use.
-    pub x_d: Vec3,
-    /// k̄_o in use.
-    pub k_upper: Vec3,
-    /// k̲_o in use.
-    pub k_lower: Vec3,
-    /// h1 = h(Z1), Z1 = [q, q̇, α] (eq. (17)).
-    pub h1: Basis,
-    /// h2 = h(Z2), Z2 = [q, q̇, I, α, T_d] (eq. (21)).
-    pub h2: Basis,
-    /// tanh(e2/η1), the smooth sign of the D̂_r term of (17); the D̂_r law of (24) reuses it
-    /// (so the adaptation uses the η1 of this evaluation, like every other value held at t).
-    pub smooth_sign_e2: Vec3,
-    /// tanh(e3/η3), the smooth sign of the D̂_a term of (21), reused by the D̂_a law of (24).
-    pub smooth_sign_e3: Vec3,
-}
+use crate::signals::{AdaptiveState, ControllerOutput, Measurement};
+use crate::{Vec3, N_JOINTS};
 
 /// The per-joint barrier part of one evaluation: ξ, α and Ξ.
 struct JointBarrier {

@@ -1,31 +1,7 @@
-//! Typed errors: a parameter that breaks its rule, and a controller evaluation that cannot
-//! proceed (a joint outside its time-varying bounds, bounds that do not enclose the reference, or
-//! an intermediate value that is not finite).
+//! Why a controller evaluation cannot proceed: a joint outside its time-varying bounds, bounds
+//! that do not enclose the reference, or an intermediate value that is not finite.
 
 use std::fmt;
-
-/// A parameter value that breaks its rule (INTERFACE.md "Bad input" table).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParameterError {
-    /// The FMU variable, 1-based for vectors: `"k1[2]"`, `"a_o[3]"`, `"Gamma1"`.
-    pub variable: String,
-    /// The offending value.
-    pub value: f64,
-    /// The rule it breaks, as a user reads it: `"must be finite and > 0"`.
-    pub rule: String,
-}
-
-impl fmt::Display for ParameterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid controller parameter {} = {}: {}",
-            self.variable, self.value, self.rule
-        )
-    }
-}
-
-impl std::error::Error for ParameterError {}
 
 /// Why [`crate::evaluate`] stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -86,7 +62,7 @@ fn position_unit(joint: usize) -> &'static str {
 
 impl ConstraintViolation {
     /// The facts: which joint, when, q, the bounds, ξ and how far outside.
-    fn facts(&self) -> String {
+    pub fn facts(&self) -> String {
         let j = self.joint;
         let unit = position_unit(j);
         match self.kind {

@@ -4,10 +4,10 @@ pub mod adaptation;
 pub mod barrier;
 pub mod control;
 pub mod error;
-pub mod fmu;
 pub mod params;
 pub mod rbf;
 pub mod reference;
+pub mod signals;
 
 /// n, the number of joints of the RRP arm (MODEL.md section 1).
 pub const N_JOINTS: usize = 3;
@@ -21,13 +21,14 @@ pub type Weights = nalgebra::SMatrix<f64, N_NODES, N_JOINTS>;
 /// The RBF basis vector h(Z) ∈ R^l, shared by all joints (MODEL.md 2.6).
 pub type Basis = nalgebra::SVector<f64, N_NODES>;
 
-pub use adaptation::{adaptation_rates, advance_adaptation, AdaptiveState};
+pub use adaptation::{adaptation_rates, advance_adaptation, check_representable, frobenius_norm};
 pub use barrier::{
     active_barrier, barrier_coordinate, barrier_coupling, barrier_lyapunov, one_minus_sinc, sinc,
     BarrierDistances,
 };
-pub use control::{evaluate, ControllerOutput, Measurement};
-pub use error::{ConstraintViolation, ParameterError, ViolationKind, ViolationPhase};
-pub use params::{AdaptationMethod, ControllerParams, ValueRule};
+pub use control::evaluate;
+pub use error::{ConstraintViolation, ViolationKind, ViolationPhase};
+pub use params::{AdaptationMethod, ControllerParams};
 pub use rbf::{rbf_basis, rbf_centre};
 pub use reference::{builtin_reference, reference_in_use, Reference};
+pub use signals::{AdaptiveState, ControllerOutput, Measurement};

@@ -1,10 +1,8 @@
-//! Controller parameters (INTERFACE.md controller table, MODEL.md 2.8 defaults) and their rules
-//! (INTERFACE.md "Bad input" table).
+//! Controller parameters, with the paper's values as defaults (docs/model.md §2.8).
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::ParameterError;
-use crate::{Vec3, N_JOINTS};
+use crate::Vec3;
 
 /// How the adaptive states Ŵ1, Ŵ2, D̂_r, D̂_a of eq. (24) advance over one communication step
 /// [t, t + h], with the inputs and e2, e3, h1, h2 held at their values at t.
@@ -21,8 +19,8 @@ pub enum AdaptationMethod {
 }
 
 impl AdaptationMethod {
-    /// The Integer the FMU exposes for this method (0 = exact hold, 1 = explicit Euler).
-    pub fn to_index(self) -> i32 {
+    /// The number of the method (0 = exact hold, 1 = explicit Euler).
+    pub fn to_index(self) -> i64 {
         match self {
             AdaptationMethod::ExactHold => 0,
             AdaptationMethod::ExplicitEuler => 1,
@@ -30,7 +28,7 @@ impl AdaptationMethod {
     }
 
     /// Inverse of [`AdaptationMethod::to_index`]; `None` for any other Integer.
-    pub fn from_index(index: i32) -> Option<Self> {
+    pub fn from_index(index: i64) -> Option<Self> {
         match index {
             0 => Some(AdaptationMethod::ExactHold),
             1 => Some(AdaptationMethod::ExplicitEuler),
@@ -144,138 +142,5 @@ impl Default for ControllerParams {
             external_reference: false,
             adaptation: AdaptationMethod::ExactHold,
         }
-    }
-}
-
-/// The rule a single parameter value must satisfy (INTERFACE.md "Bad input" table). Every rule
-/// includes finiteness. The FMU adapter can use it to refuse a bad value at Set time.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ValueRule {
-    /// Finite, > 0.
-    Positive,
-    /// Finite, ≥ 0.
-    NonNegative,
-    /// Any finite value.
-    Finite,
-}
-
-impl ValueRule {
-    /// The rule as a user reads it.
-    pub fn description(self) -> &'static str {
-        match self {
-            ValueRule::Positive => "must be finite and > 0",
-            ValueRule::NonNegative => "must be finite and >= 0",
-            ValueRule::Finite => "must be finite",
-        }
-    }
-
-    /// Whether `value` satisfies the rule.
-    pub fn holds(self, value: f64) -> bool {
-        value.is_finite()
-            && match self {
-                ValueRule::Positive => value > 0.0,
-                ValueRule::NonNegative => value >= 0.0,
-                ValueRule::Finite => true,
-            }
-    }
-
-    /// `Ok` if `value` satisfies the rule, else an error naming `variable`, `value` and the rule.
-    pub fn check(self, variable: &str, value: f64) -> Result<(), ParameterError> {
-        if self.holds(value) {
-            Ok(())
-        } else {
-            Err(ParameterError {
-                variable: variable.to_owned(),
-                value,
-                rule: self.description().to_owned(),
-            })
-        }
-    }
-
-    /// The rule of the FMU parameter called `name` (`"k1"`, `"Gamma1"`, `"a_o"`, ... without the
-    /// `[i]` index), `None` for a name that is not a Real controller parameter.
-    pub fn for_parameter(name: &str) -> Option<ValueRule> {
-        let rule = match name {
-            "k1" | "k2" | "k3" | "Gamma1" | "Gamma2" | "sigma1" | "sigma2" | "sigma_r"
-            | "sigma_a" | "eta1" | "eta2" | "eta3" | "tau_M" | "u_M" | "KN" | "nn_width"
-            | "a_o" => ValueRule::Positive,
-            "f_bar" | "a_u" | "a_l" => ValueRule::NonNegative,
-            "nn_center_min" | "nn_center_max" | "W1_0" | "W2_0" | "Dr_0" | "Da_0" | "traj_amp"
-            | "traj_freq" | "traj_decay" => ValueRule::Finite,
-            _ => return None,
-        };
-        Some(rule)
-    }
-}
-
-fn check_vector(name: &str, values: &Vec3, rule: ValueRule) -> Result<(), ParameterError> {
-    for i in 0..N_JOINTS {
-        let value = values[i];
-        if !rule.holds(value) {
-            return rule.check(&format!("{name}[{}]", i + 1), value);
-        }
-    }
-    Ok(())
-}
-
-impl ControllerParams {
-    /// Check every parameter against the rules of INTERFACE.md: a_u, a_l ≥ 0; a_o, τ_M, u_M,
-    /// η*, ψ, K_N > 0; k1, k2, k3, Γ*, σ* > 0; f̄ ≥ 0; nn_center_min < nn_center_max; all
-    /// finite. The error names the FMU variable (1-based, `"k1[2]"`), the value and the rule.
-    pub fn validate(&self) -> Result<(), ParameterError> {
-        use ValueRule::{Finite, NonNegative, Positive};
-        let vectors: [(&str, &Vec3, ValueRule); 13] = [
-            ("k1", &self.k1, Positive),
-            ("k2", &self.k2, Positive),
-            ("k3", &self.k3, Positive),
-            ("f_bar", &self.f_bar, NonNegative),
-            ("tau_M", &self.tau_m, Positive),
-            ("u_M", &self.u_m, Positive),
-            ("KN", &self.kn, Positive),
-            ("a_u", &self.a_u, NonNegative),
-            ("a_l", &self.a_l, NonNegative),
-            ("a_o", &self.a_o, Positive),
-            ("traj_amp", &self.traj_amp, Finite),
-            ("traj_freq", &self.traj_freq, Finite),
-            ("traj_decay", &self.traj_decay, Finite),
-        ];
-        for (name, values, rule) in vectors {
-            check_vector(name, values, rule)?;
-        }
-        let scalars: [(&str, f64, ValueRule); 16] = [
-            ("Gamma1", self.gamma1, Positive),
-            ("Gamma2", self.gamma2, Positive),
-            ("sigma1", self.sigma1, Positive),
-            ("sigma2", self.sigma2, Positive),
-            ("sigma_r", self.sigma_r, Positive),
-            ("sigma_a", self.sigma_a, Positive),
-            ("eta1", self.eta1, Positive),
-            ("eta2", self.eta2, Positive),
-            ("eta3", self.eta3, Positive),
-            ("nn_width", self.nn_width, Positive),
-            ("nn_center_min", self.nn_center_min, Finite),
-            ("nn_center_max", self.nn_center_max, Finite),
-            ("W1_0", self.w1_0, Finite),
-            ("W2_0", self.w2_0, Finite),
-            ("Dr_0", self.dr_0, Finite),
-            ("Da_0", self.da_0, Finite),
-        ];
-        for (name, value, rule) in scalars {
-            rule.check(name, value)?;
-        }
-        // Both finite here; (max − min) must also be finite, or the centres overflow.
-        if self.nn_center_min >= self.nn_center_max
-            || !(self.nn_center_max - self.nn_center_min).is_finite()
-        {
-            return Err(ParameterError {
-                variable: "nn_center_max".to_owned(),
-                value: self.nn_center_max,
-                rule: format!(
-                    "must be greater than nn_center_min = {} (and their difference finite)",
-                    self.nn_center_min
-                ),
-            });
-        }
-        Ok(())
     }
 }

@@ -2,7 +2,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::barrier::BarrierDistances;
 use crate::params::ControllerParams;
 use crate::Vec3;
 
@@ -34,19 +33,6 @@ pub struct Reference {
     pub k_upper_dot: Vec3,
     /// d k̲_o / dt.
     pub k_lower_dot: Vec3,
-}
-
-impl Reference {
-    /// The barrier distances of MODEL.md 2.1: k_m = k̄_o − x_d, k_n = x_d − k̲_o (both positive
-    /// when the reference lies inside its bounds) and their rates.
-    pub fn barrier_distances(&self) -> BarrierDistances {
-        BarrierDistances {
-            upper: self.k_upper - self.x_d,
-            lower: self.x_d - self.k_lower,
-            upper_rate: self.k_upper_dot - self.x_d_dot,
-            lower_rate: self.x_d_dot - self.k_lower_dot,
-        }
-    }
 }
 
 /// The built-in reference of eq. (33): x_d,i = amp_i sin(freq_i t) e^(−decay_i t) with its exact

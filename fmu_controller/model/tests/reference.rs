@@ -1,7 +1,9 @@
 //! The built-in reference and bounds of eq. (33) (MODEL.md 2.1, INTERFACE.md).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure should stop the test
 
-use controller_model::{builtin_reference, reference_in_use, ControllerParams, Reference, Vec3};
+use controller_model::{
+    builtin_reference, reference_in_use, BarrierDistances, ControllerParams, Reference, Vec3,
+};
 
 fn assert_vec_close(what: &str, got: &Vec3, want: &Vec3, tol: f64) {
     for i in 0..3 {
@@ -39,7 +41,7 @@ fn case1_at_zero_is_interface_start_values() {
         1e-15,
     );
     // Barrier distances: k_m = a_u e^(−t) + a_o, k_n = a_l e^(−t) + a_o, rates −a_u, −a_l.
-    let d = r.barrier_distances();
+    let d = BarrierDistances::of(&r);
     assert_vec_close("k_m", &d.upper, &Vec3::new(0.2, 1.0, 0.2), 1e-15);
     assert_vec_close("k_n", &d.lower, &Vec3::new(2.0, 0.2, 0.8), 1e-15);
     assert_vec_close("k_m_dot", &d.upper_rate, &Vec3::new(0.0, -0.8, 0.0), 1e-15);
@@ -99,7 +101,7 @@ fn external_reference_is_used_when_selected() {
     );
     // Distances from the given bounds (MODEL.md 2.1): k_m = 0.5 − 0.3, k_n = 0.3 − 0,
     // k̇_m = 0 − (−1), k̇_n = −1 − 0.1.
-    let d = external.barrier_distances();
+    let d = BarrierDistances::of(&external);
     assert_vec_close("k_m", &d.upper, &Vec3::repeat(0.2), 1e-15);
     assert_vec_close("k_n", &d.lower, &Vec3::repeat(0.3), 1e-15);
     assert_vec_close("k_m_dot", &d.upper_rate, &Vec3::repeat(1.0), 1e-15);

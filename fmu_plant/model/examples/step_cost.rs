@@ -111,7 +111,9 @@ fn main() -> Result<(), String> {
         p.integrator.atol = atol;
         p.integrator.max_substep = max_substep;
     }
-    p.validate().map_err(|e| e.to_string())?;
+    if let Some((setting, value)) = p.integrator.out_of_range() {
+        return Err(format!("{setting} = {value} is out of range"));
+    }
     println!(
         "plant step cost, default settings (rtol {:e}, atol {:e}, max_substep {:e} s)",
         p.integrator.rtol, p.integrator.atol, p.integrator.max_substep

@@ -2,7 +2,6 @@
 
 pub mod disturbances;
 pub mod dynamics;
-pub mod fmu;
 pub mod integrator;
 pub mod params;
 pub mod state;
@@ -17,9 +16,6 @@ pub use dynamics::{
     kinetic_energy, magnetic_energy, motor_torque, potential_energy,
 };
 pub use integrator::IntegrationStats;
-pub use params::{
-    validate_initial_state, IntegratorSettings, ParameterError, PlantParams, Q2_LIMIT,
-    Q2_SINGULARITY_MARGIN,
-};
+pub use params::{IntegratorSettings, PlantParams, Q2_LIMIT, Q2_SINGULARITY_MARGIN};
 pub use state::{PlantInputs, PlantState, StateVector};
 pub use step::{step, step_with_stats, PlantError};

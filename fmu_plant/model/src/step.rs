@@ -3,7 +3,7 @@
 
 use crate::dynamics::derivative;
 use crate::integrator::{integrate, IntegrationFailure, IntegrationStats, MAX_SUBSTEP_ATTEMPTS};
-use crate::params::{ParameterError, PlantParams, Q2_LIMIT};
+use crate::params::{PlantParams, Q2_LIMIT};
 use crate::state::{component_name, PlantInputs, PlantState, StateVector};
 
 /// Why [`step`] refused or failed. Joints are 1-based, times in s.
@@ -85,9 +85,33 @@ pub enum PlantError {
         /// Step size.
         h: f64,
     },
-    /// The integrator settings break their rules.
-    #[error(transparent)]
-    InvalidSettings(#[from] ParameterError),
+    /// An integrator setting is outside its range ([`crate::IntegratorSettings::out_of_range`]).
+    #[error(
+        "invalid plant integrator setting {setting} = {value} (rtol must be in [1e-14, 1e-2], \
+         atol and max_substep finite and > 0)"
+    )]
+    InvalidSettings {
+        /// `rtol`, `atol` or `max_substep`.
+        setting: &'static str,
+        value: f64,
+    },
+    /// The step needs more sub-steps of `max_substep` than one call may take: it would fail
+    /// only after the whole budget (a second or more), so it fails at once, with the same
+    /// outcome.
+    #[error(
+        "plant integration cannot cover h = {h} s from t = {time} s: it needs at least \
+         {needed:.3e} sub-steps of max_substep = {max_substep:e} s, more than the {budget} of one \
+         step (raise max_substep or use a shorter step)"
+    )]
+    SubstepBudget {
+        time: f64,
+        h: f64,
+        max_substep: f64,
+        /// h / max_substep.
+        needed: f64,
+        /// [`MAX_SUBSTEP_ATTEMPTS`].
+        budget: u32,
+    },
 }
 
 fn check_inputs(t: f64, inp: &PlantInputs) -> Result<(), PlantError> {
@@ -133,10 +157,11 @@ fn check_state(t: f64, x: &StateVector) -> Result<(), PlantError> {
 /// integrator state) and allocates nothing.
 ///
 /// Refuses (returns `Err`, never a non-finite state): a non-finite t, h ≤ 0 or non-finite, a
-/// non-finite state or input, invalid integrator settings, and any accepted sub-step whose
-/// state is not finite or has |q2| ≥ π/2 − 1e-6 ([`crate::Q2_LIMIT`]). The other parameters are
-/// assumed valid ([`PlantParams::validate`]); invalid ones still give an `Err` or a finite
-/// state, never a panic or a hang.
+/// non-finite state or input, invalid integrator settings, a step longer than the sub-step
+/// budget can cover, and any accepted sub-step whose state is not finite or has
+/// |q2| ≥ π/2 − 1e-6 ([`crate::Q2_LIMIT`]). The other parameters are assumed physical (masses
+/// and motor constants > 0, docs/interface.md); others still give an `Err` or a finite state,
+/// never a panic or a hang.
 pub fn step(
     p: &PlantParams,
     t: f64,
@@ -160,7 +185,19 @@ pub fn step_with_stats(
     if !(t.is_finite() && h.is_finite() && h > 0.0 && t_end > t) {
         return Err(PlantError::InvalidStep { time: t, h });
     }
-    p.integrator.validate()?;
+    if let Some((setting, value)) = p.integrator.out_of_range() {
+        return Err(PlantError::InvalidSettings { setting, value });
+    }
+    let needed = h / p.integrator.max_substep;
+    if needed > f64::from(MAX_SUBSTEP_ATTEMPTS) {
+        return Err(PlantError::SubstepBudget {
+            time: t,
+            h,
+            max_substep: p.integrator.max_substep,
+            needed,
+            budget: MAX_SUBSTEP_ATTEMPTS,
+        });
+    }
     check_inputs(t, inp)?;
     let x0 = x.to_vector();
     check_state(t, &x0)?;

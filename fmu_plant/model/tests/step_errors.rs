@@ -181,8 +181,27 @@ fn refuses_bad_time_or_step_size() {
     let mut bad = p;
     bad.integrator.max_substep = 0.0;
     match step(&bad, 0.0, 1e-4, &x, &PlantInputs::default()) {
-        Err(PlantError::InvalidSettings(e)) => assert_eq!(e.name, "max_substep"),
+        Err(PlantError::InvalidSettings { setting, .. }) => assert_eq!(setting, "max_substep"),
         other => panic!("expected InvalidSettings, got {other:?}"),
+    }
+}
+
+/// A step that needs more sub-steps of max_substep than one call may take fails at once,
+/// naming max_substep, instead of after the whole budget.
+#[test]
+fn step_beyond_the_substep_budget_fails_at_once() {
+    let x = PlantState {
+        q: Vec3::new(-1.8, 0.8, -0.6),
+        qd: Vec3::zeros(),
+        i: Vec3::repeat(0.1),
+    };
+    let mut p = PlantParams::default();
+    p.integrator.max_substep = 5e-324;
+    match step(&p, 0.0, 1e-4, &x, &PlantInputs::default()) {
+        Err(error @ PlantError::SubstepBudget { .. }) => {
+            assert!(error.to_string().contains("max_substep"), "{error}");
+        }
+        other => panic!("expected SubstepBudget, got {other:?}"),
     }
 }
 

@@ -18,8 +18,11 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use model_description::writer::{documentation_html, guid, model_description_xml, problems};
-use model_description::VariableTable;
+use model_description::documentation::documentation_html;
+use model_description::fmi2::model_description_xml;
+use model_description::guid::guid;
+use model_description::lint::problems;
+use model_description::{Standard, VariableTable};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, ZipWriter};
 
@@ -44,24 +47,6 @@ const TRIPLE: &str = "x86_64-unknown-linux-gnu";
 /// The cdylib crates `cargo fmu` builds; each one's crate name is its modelIdentifier.
 const FMU_CRATES: [&str; 2] = ["fmu_plant", "fmu_controller"];
 
-/// The paper both FMUs implement (its authors and venue are not in the stored paper text).
-const PAPER: &str = "\u{201c}Neural Adaptive Tracking Control for an Uncertain Robot Manipulator \
-                     with Time-Varying Joint Space Constraints\u{201d}";
-
-fn plant_reference() -> String {
-    format!(
-        "{PAPER}: the RRP manipulator with DC motors, eqs. (1)-(2), with the disturbances and \
-         interaction force of Section 4 (MODEL.md section 1 of this project)."
-    )
-}
-
-fn controller_reference() -> String {
-    format!(
-        "{PAPER}: the neural adaptive barrier-Lyapunov controller, eqs. (5)-(24), with the \
-         time-varying asymmetric constraints of eq. (33) (MODEL.md section 2 of this project)."
-    )
-}
-
 /// One FMU, with everything its table gives.
 #[derive(Clone, Debug)]
 struct Prepared {
@@ -72,7 +57,7 @@ struct Prepared {
 }
 
 /// Generates what goes into the FMU from its table; a table with problems is refused.
-fn prepare<M>(table: &VariableTable<M>, paper_reference: &str) -> Result<Prepared, String> {
+fn prepare<M>(table: &VariableTable<M>) -> Result<Prepared, String> {
     let id = table.info.model_identifier;
     let found = problems(table);
     if !found.is_empty() {
@@ -85,7 +70,7 @@ fn prepare<M>(table: &VariableTable<M>, paper_reference: &str) -> Result<Prepare
         model_identifier: id,
         guid: guid(table),
         model_description: model_description_xml(table),
-        documentation: documentation_html(table, paper_reference),
+        documentation: documentation_html(table, Standard::Fmi2),
     })
 }
 
@@ -93,8 +78,8 @@ fn prepare<M>(table: &VariableTable<M>, paper_reference: &str) -> Result<Prepare
 /// and the staleness test both read this list.
 fn workspace_fmus() -> Result<Vec<Prepared>, String> {
     let fmus: Vec<Prepared> = vec![
-        prepare(plant_model::fmu::table(), &plant_reference())?,
-        prepare(controller_model::fmu::table(), &controller_reference())?,
+        prepare(plant_fmu::table())?,
+        prepare(controller_fmu::table())?,
     ];
     for fmu in &fmus {
         if !FMU_CRATES.contains(&fmu.model_identifier) {
@@ -420,13 +405,8 @@ fn write_fmu(prepared: &Prepared, so_path: &Path, out_path: &Path) -> Result<(),
 
 /// Packages one FMU: its table, the built `.so`, and the `.fmu` to write.
 #[cfg_attr(not(test), allow(dead_code))] // `run` goes through `workspace_fmus` + `write_fmu`
-fn package<M>(
-    table: &VariableTable<M>,
-    paper_reference: &str,
-    so_path: &Path,
-    out_path: &Path,
-) -> Result<(), String> {
-    write_fmu(&prepare(table, paper_reference)?, so_path, out_path)
+fn package<M>(table: &VariableTable<M>, so_path: &Path, out_path: &Path) -> Result<(), String> {
+    write_fmu(&prepare(table)?, so_path, out_path)
 }
 
 fn run(options: &Options) -> Result<(), String> {
@@ -500,7 +480,10 @@ fn main() -> ExitCode {
 mod tests {
     use super::*;
     use model_description::units;
-    use model_description::{Causality, DefaultExperiment, ModelInfo, Variability};
+    use model_description::{
+        field, Access, Causality, DefaultExperiment, Dependencies, ModelInfo, OutputDependencies,
+        PerElement::Same, Rule, Shape, Standards, Value, Variability, Variable,
+    };
     use std::io::Read as _;
 
     /// `cargo test` fails when a committed description is stale (`cargo fmu` fails too).
@@ -527,41 +510,55 @@ mod tests {
         }
     }
 
-    fn toy_table() -> VariableTable<Toy> {
-        let mut table = VariableTable::new(
-            ModelInfo {
-                model_identifier: "fmu_toy",
-                model_name: "Toy",
-                description: "Packager test unit",
-                author: "tests",
-                version: "0.1.0",
-                default_experiment: DefaultExperiment {
-                    start_time: 0.0,
-                    stop_time: 1.0,
-                    step_size: 1e-3,
-                },
-            },
-            toy_default,
-        );
-        table.real(
-            "gain",
-            Causality::Parameter,
-            Variability::Fixed,
-            units::ONE,
-            "Gain",
-            |m, _| m.gain,
-            Some(|m, _, v| m.gain = v),
-        );
-        table.real(
-            "y",
-            Causality::Output,
-            Variability::Continuous,
-            units::VOLT,
-            "Output",
-            |m, _| m.output,
-            None,
-        );
-        table
+    const TOY_INFO: ModelInfo = ModelInfo {
+        model_identifier: "fmu_toy",
+        model_name: "Toy",
+        description: "Packager test unit",
+        author: "tests",
+        version: "0.1.0",
+        reference: "The paper",
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 1e-3,
+        },
+        event_mode: false,
+        directional_derivatives: false,
+        terminals: &[],
+    };
+
+    static TOY_VARIABLES: [Variable<Toy>; 2] = [
+        Variable {
+            name: "gain",
+            description: "Gain",
+            shape: Shape::Scalar,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            value: Value::real(Same(units::ONE), Same(Rule::Finite), field!(gain)),
+            standards: Standards::Both,
+        },
+        Variable {
+            name: "y",
+            description: "Output",
+            shape: Shape::Scalar,
+            causality: Causality::Output(OutputDependencies {
+                stepping: Dependencies::Nothing,
+                initial: Dependencies::On(&[model_description::Dependency::Whole("gain")]),
+            }),
+            variability: Variability::Continuous,
+            value: Value::real(
+                Same(units::VOLT),
+                Same(Rule::Finite),
+                Access::read(|m, _| m.output),
+            ),
+            standards: Standards::Both,
+        },
+    ];
+
+    static TOY: VariableTable<Toy> = VariableTable::new(TOY_INFO, toy_default, &TOY_VARIABLES);
+
+    fn toy_table() -> &'static VariableTable<Toy> {
+        &TOY
     }
 
     /// A fresh directory under the system temp dir, unique to this process and test.
@@ -600,7 +597,7 @@ mod tests {
         fs::write(&so, b"\x7fELF... fmi2Instantiate\0 fmi2DoStep\0").map_err(|e| e.to_string())?;
         let out = dir.join("fmu").join("fmu_toy.fmu");
         let table = toy_table();
-        package(&table, "The paper", &so, &out)?;
+        package(table, &so, &out)?;
 
         let entries = read_entries(&out)?;
         let names: Vec<&str> = entries.iter().map(|(n, _, _)| n.as_str()).collect();
@@ -612,16 +609,16 @@ mod tests {
                 "documentation/index.html"
             ]
         );
-        assert_eq!(entries[0].1, model_description_xml(&table).into_bytes());
+        assert_eq!(entries[0].1, model_description_xml(table).into_bytes());
         assert_eq!(entries[1].1, fs::read(&so).map_err(|e| e.to_string())?);
         assert_eq!(entries[1].2.map(|mode| mode & 0o777), Some(0o755));
         let html = String::from_utf8_lossy(&entries[2].1).into_owned();
-        assert!(html.contains("The paper") && html.contains(&guid(&table)));
+        assert!(html.contains("The paper") && html.contains(&guid(table)));
         assert!(!out.with_extension("fmu.partial").exists());
 
         // Same inputs, same bytes: the archive has fixed time stamps.
         let first = fs::read(&out).map_err(|e| e.to_string())?;
-        package(&table, "The paper", &so, &out)?;
+        package(table, &so, &out)?;
         assert_eq!(first, fs::read(&out).map_err(|e| e.to_string())?);
         let _ = fs::remove_dir_all(&dir);
         Ok(())
@@ -633,11 +630,11 @@ mod tests {
         let so = dir.join("libfmu_toy.so");
         fs::write(&so, b"\x7fELF nothing here").map_err(|e| e.to_string())?;
         let out = dir.join("fmu_toy.fmu");
-        let error = package(&toy_table(), "ref", &so, &out)
+        let error = package(toy_table(), &so, &out)
             .err()
             .unwrap_or_default();
         assert!(error.contains("does not export fmi2Instantiate"), "{error}");
-        let missing = package(&toy_table(), "ref", &dir.join("nope.so"), &out)
+        let missing = package(toy_table(), &dir.join("nope.so"), &out)
             .err()
             .unwrap_or_default();
         assert!(missing.contains("cannot read"), "{missing}");
@@ -649,9 +646,8 @@ mod tests {
                 output: 0.0,
             }
         }
-        let mut bad = toy_table();
-        bad.default_instance = bad_default;
-        let error = prepare(&bad, "ref").err().unwrap_or_default();
+        static BAD: VariableTable<Toy> = VariableTable::new(TOY_INFO, bad_default, &TOY_VARIABLES);
+        let error = prepare(&BAD).err().unwrap_or_default();
         assert!(error.contains("start value of \"gain\""), "{error}");
         let _ = fs::remove_dir_all(&dir);
         Ok(())
@@ -661,7 +657,7 @@ mod tests {
     fn stale_missing_and_updated_descriptions() -> Result<(), String> {
         let dir = scratch("stale")?;
         let path = dir.join("modelDescription.xml");
-        let generated = model_description_xml(&toy_table());
+        let generated = model_description_xml(toy_table());
 
         let missing = check_committed(&path, &generated, false)
             .err()

@@ -15,8 +15,8 @@
 //! with the subjects alive), so that their one-time statics (variable tables, the panic hook)
 //! are still reachable at exit instead of being reported as lost with an unloaded library.
 
-use fmi2::conformance::{Provoker, Session, Subject};
-use fmi2::model_description::BaseType;
+use fmi2_conformance::{Provoker, Session, Subject};
+use model_description::BaseType;
 use fmi2::{State, Status};
 use system_tests::packaged::{subject, MODEL_IDENTIFIERS};
 
@@ -92,11 +92,11 @@ fn rss_kib() -> Result<u64, String> {
 }
 
 fn ok(got: Status, what: &str) -> Result<(), String> {
-    fmi2::conformance::expect(got, Status::Ok, what)
+    fmi2_conformance::expect(got, Status::Ok, what)
 }
 
 fn refused(got: Status, what: &str) -> Result<(), String> {
-    fmi2::conformance::expect(got, Status::Error, what)
+    fmi2_conformance::expect(got, Status::Error, what)
 }
 
 /// One whole life of an instance of `s` (iteration `k` varies the details).
@@ -136,7 +136,7 @@ fn life(s: &Subject, k: usize) -> Result<(), String> {
     if let Some(parameter) = s.variables.iter().find(|v| {
         v.base == BaseType::Real
             && v.settable
-            && v.causality == fmi2::model_description::Causality::Parameter
+            && v.causality == model_description::Causality::Parameter
     }) {
         if let Some(other) = parameter.other_value() {
             ok(session.set_value(parameter, other), "setting a parameter")?;

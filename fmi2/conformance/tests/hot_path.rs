@@ -1,0 +1,130 @@
+//! The hot path allocates nothing, and fmi2FreeInstance frees every copy of the model.
+//!
+//! One `#[test]` in this binary: the allocation counter and the live-model count are
+//! process-wide, so nothing else may run alongside.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+// A counting global allocator is an `unsafe impl`.
+#![allow(unsafe_code)]
+
+mod toy;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use fmi2_conformance::Session;
+use fmi2::{State, Status};
+use toy::vr;
+
+fmi2::export_fmu!(toy::Toy);
+
+/// Counts allocations while `COUNTING` is on.
+struct Counting;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator unchanged; the counters are atomics.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: the caller's contract, forwarded.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: the caller's contract, forwarded.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.load(Ordering::Relaxed) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        // SAFETY: the caller's contract, forwarded.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn no_allocation_in_set_get_step() {
+    let subject = toy::subject(fmi2_conformance::linked_api!());
+    let mut session = Session::in_state(&subject, State::StepComplete).unwrap();
+    let c = session.c;
+    let u = vr("u");
+    let outputs = [vr("y"), vr("z")];
+    let steps = [vr("steps")];
+    let mut values = [0.0; 2];
+    let mut count = [0];
+    let mut t = 0.0;
+    let h = 0.01;
+    // SAFETY: a live handle and arrays of the lengths passed.
+    let mut cycle = |k: usize| unsafe {
+        let input = 0.1 * k as f64;
+        assert_eq!(fmi2SetReal(c, &u, 1, &input), 0);
+        assert_eq!(fmi2GetReal(c, outputs.as_ptr(), 2, values.as_mut_ptr()), 0);
+        assert_eq!(fmi2GetInteger(c, steps.as_ptr(), 1, count.as_mut_ptr()), 0);
+        assert_eq!(fmi2DoStep(c, t, h, 1), 0);
+        t += h;
+    };
+    for k in 0..10 {
+        cycle(k);
+    }
+    ALLOCATIONS.store(0, Ordering::SeqCst);
+    COUNTING.store(true, Ordering::SeqCst);
+    for k in 10..1010 {
+        cycle(k);
+    }
+    COUNTING.store(false, Ordering::SeqCst);
+    assert_eq!(
+        ALLOCATIONS.load(Ordering::SeqCst),
+        0,
+        "allocations on the hot path"
+    );
+    // With logAll on, the same calls do log (and may allocate): the counter saw the difference.
+    assert_eq!(
+        session.set_debug_logging(true, Some(&["logAll"])),
+        Status::Ok
+    );
+    COUNTING.store(true, Ordering::SeqCst);
+    cycle(0);
+    COUNTING.store(false, Ordering::SeqCst);
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > 0);
+    assert!(!session.log.entries().is_empty());
+    assert_eq!(session.get_integers(&steps).unwrap(), [1011]);
+}
+
+fn free_instance_frees_every_copy() {
+    let live = || toy::LIVE_TOYS.load(Ordering::SeqCst);
+    let subject = toy::subject(fmi2_conformance::linked_api!());
+    let baseline = live();
+    {
+        let mut session = Session::in_state(&subject, State::StepComplete).unwrap();
+        session.run(3, 0).unwrap();
+        let mut states = Vec::new();
+        for _ in 0..4 {
+            states.push(session.take_fmu_state().unwrap());
+            session.run(1, 0).unwrap();
+        }
+        let blob = session.serialize(states[0]).unwrap();
+        let mut restored = std::ptr::null_mut();
+        assert_eq!(session.deserialize(&blob, &mut restored), Status::Ok);
+        let mut freed = states.pop().unwrap();
+        assert_eq!(session.free_fmu_state(&mut freed), Status::Ok);
+        // The instance and 4 FMU states hold a model each.
+        assert_eq!(live() - baseline, 5);
+        assert_eq!(session.reset(), Status::Ok);
+        assert_eq!(live() - baseline, 5, "fmi2Reset keeps the FMU states");
+        session.free();
+    }
+    assert_eq!(live(), baseline, "fmi2FreeInstance left models alive");
+}
+
+#[test]
+fn hot_path_and_ownership() {
+    no_allocation_in_set_get_step();
+    free_instance_frees_every_copy();
+}

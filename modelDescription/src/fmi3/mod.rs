@@ -1,0 +1,8 @@
+//! FMI 3.0: the table seen as array variables in one value-reference space (`time` first), and
+//! the description written from it.
+
+mod description;
+mod view;
+
+pub use description::{model_description_xml, unit_of, write_description};
+pub use view::{Fmi3Reference, Fmi3View, TIME_VALUE_REFERENCE};

@@ -1,0 +1,272 @@
+//! What is wrong with a table, in words: the packager refuses a table with problems, and the
+//! writers may assume a table without any.
+
+use std::collections::BTreeMap;
+
+use crate::table::VariableTable;
+use crate::units::Unit;
+use crate::variable::{Causality, Dependencies, Shape, Standards, Value, Variability, Variable};
+use crate::xml::start_text;
+
+/// Every problem of the table; empty when it can be packaged.
+pub fn problems<M>(table: &VariableTable<M>) -> Vec<String> {
+    let mut problems = Vec::new();
+    identity_problems(table, &mut problems);
+    let mut units: BTreeMap<&str, Unit> = BTreeMap::new();
+    let mut names: BTreeMap<&str, usize> = BTreeMap::new();
+    let instance = (table.default_instance)();
+    for (position, variable) in table.variables().iter().enumerate() {
+        let name = variable.name;
+        if let Some(first) = names.insert(name, position) {
+            problems.push(format!(
+                "variable name \"{name}\" is used twice (positions {} and {})",
+                first + 1,
+                position + 1
+            ));
+        }
+        if !is_c_identifier(name) || name == "time" {
+            problems.push(format!(
+                "\"{name}\" is not a plain identifier other than `time` (the FMI 3.0 name, and \
+                 the base of the FMI 2.0 structured names)"
+            ));
+        }
+        variable_problems(table, variable, &instance, &mut problems);
+        if let Value::Real { units: per, .. } = &variable.value {
+            for element in 0..variable.elements() {
+                let unit = per.of(element);
+                if let Some(known) = units.insert(unit.name, unit) {
+                    if known.base != unit.base {
+                        problems.push(format!(
+                            "unit \"{}\" has two definitions: {:?} and {:?}",
+                            unit.name, known.base, unit.base
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    for scalar in table.fmi2().scalars() {
+        if table
+            .fmi2()
+            .lookup(scalar.base_type, scalar.value_reference)
+            .map(|found| found.name.as_str())
+            != Some(scalar.name.as_str())
+        {
+            problems.push(format!(
+                "\"{}\": FMI 2.0 value reference {} does not lead back to it",
+                scalar.name, scalar.value_reference
+            ));
+        }
+    }
+    terminal_problems(table, &mut problems);
+    problems
+}
+
+fn identity_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
+    let info = &table.info;
+    if !is_c_identifier(info.model_identifier) {
+        problems.push(format!(
+            "modelIdentifier \"{}\" is not a C identifier (it names the binary)",
+            info.model_identifier
+        ));
+    }
+    let experiment = info.default_experiment;
+    if !(experiment.start_time.is_finite()
+        && experiment.stop_time.is_finite()
+        && experiment.start_time < experiment.stop_time)
+    {
+        problems.push(format!(
+            "DefaultExperiment: startTime {} must be finite and below stopTime {}",
+            experiment.start_time, experiment.stop_time
+        ));
+    }
+    if !(experiment.step_size.is_finite() && experiment.step_size > 0.0) {
+        problems.push(format!(
+            "DefaultExperiment: stepSize {} must be finite and > 0",
+            experiment.step_size
+        ));
+    }
+}
+
+fn variable_problems<M>(
+    table: &VariableTable<M>,
+    variable: &Variable<M>,
+    instance: &M,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name;
+    if variable.base_type() != crate::BaseType::Real
+        && variable.variability == Variability::Continuous
+    {
+        problems.push(format!("\"{name}\" is not a Real and cannot be continuous"));
+    }
+    match variable.causality {
+        Causality::Parameter => {
+            if !matches!(variable.variability, Variability::Fixed | Variability::Tunable) {
+                problems.push(format!("parameter \"{name}\" must be fixed or tunable"));
+            }
+        }
+        Causality::Input => {
+            if !matches!(
+                variable.variability,
+                Variability::Continuous | Variability::Discrete
+            ) {
+                problems.push(format!("input \"{name}\" must be continuous or discrete"));
+            }
+        }
+        Causality::Output(dependencies) => {
+            if variable.value.has_setter() {
+                problems.push(format!("output \"{name}\" has a setter"));
+            }
+            for (what, list, allowed) in [
+                ("stepping", dependencies.stepping, "an input"),
+                ("initial", dependencies.initial, "an input or a parameter"),
+            ] {
+                dependency_problems(table, variable, what, list, allowed, problems);
+            }
+        }
+    }
+    if matches!(variable.shape, Shape::Matrix { .. }) && variable.standards != Standards::Fmi3Only {
+        problems.push(format!(
+            "\"{name}\" is a matrix: it must be marked FMI 3.0 only (FMI 2.0 has no such \
+             variables here)"
+        ));
+    }
+    for element in 0..variable.elements() {
+        if !variable.has_start() {
+            break;
+        }
+        match &variable.value {
+            Value::Real { rule, access, .. } => {
+                let start = (access.get)(instance, element);
+                let element_name = variable.element_name(element);
+                if let Some(violation) = rule.of(element).violation(&element_name, start) {
+                    problems.push(format!(
+                        "start value of \"{element_name}\" is {start}, which breaks its own \
+                         rule: {violation}"
+                    ));
+                }
+            }
+            Value::Enumeration {
+                declared_type,
+                access,
+            } => {
+                let start = (access.get)(instance, element);
+                if declared_type.item(start).is_none() {
+                    problems.push(format!(
+                        "start value of \"{name}\" is {start}, not an item of {}",
+                        declared_type.name
+                    ));
+                }
+            }
+            Value::Integer { min, max, access } => {
+                let start = (access.get)(instance, element);
+                if !(*min..=*max).contains(&start) {
+                    problems.push(format!(
+                        "start value of \"{name}\" is {start}, outside {min}..={max}"
+                    ));
+                }
+            }
+            Value::Boolean { .. } => {}
+        }
+        if start_text(variable, element, instance).is_none() {
+            problems.push(format!("\"{name}\" has no start value"));
+        }
+    }
+    if let Value::Integer { min, max, .. } = &variable.value {
+        if min > max {
+            problems.push(format!("\"{name}\": empty range {min}..={max}"));
+        }
+        let fits = |value: i64| i32::try_from(value).is_ok();
+        if variable.in_fmi2() && !(fits(*min) && fits(*max)) {
+            problems.push(format!(
+                "\"{name}\": range {min}..={max} does not fit an FMI 2.0 Integer (32 bits)"
+            ));
+        }
+    }
+    if let Value::Enumeration { declared_type, .. } = &variable.value {
+        let (min, max) = declared_type.range();
+        let contiguous = declared_type
+            .items
+            .iter()
+            .enumerate()
+            .all(|(k, (_, value, _))| *value == min + k as i64);
+        if declared_type.items.is_empty()
+            || !contiguous
+            || max - min + 1 != declared_type.items.len() as i64
+        {
+            problems.push(format!(
+                "enumeration {} must have contiguous ascending item values",
+                declared_type.name
+            ));
+        }
+    }
+}
+
+fn dependency_problems<M>(
+    table: &VariableTable<M>,
+    variable: &Variable<M>,
+    what: &str,
+    list: Dependencies,
+    allowed: &str,
+    problems: &mut Vec<String>,
+) {
+    let name = variable.name;
+    match list {
+        Dependencies::SameJointInputs if variable.shape != Shape::Joints => problems.push(format!(
+            "output \"{name}\" depends on its own joint's inputs but is not per joint"
+        )),
+        Dependencies::On(dependencies) => {
+            for dependency in dependencies {
+                let on = dependency.variable();
+                match table.find(on) {
+                    None => problems.push(format!(
+                        "output \"{name}\": {what} dependency \"{on}\" is not a variable"
+                    )),
+                    Some((_, known)) => {
+                        let fits = match known.causality {
+                            Causality::Input => true,
+                            Causality::Parameter => what == "initial",
+                            Causality::Output(_) => false,
+                        };
+                        if !fits {
+                            problems.push(format!(
+                                "output \"{name}\": {what} dependency \"{on}\" is not {allowed}"
+                            ));
+                        }
+                        if variable.in_fmi2() && !known.in_fmi2() {
+                            problems.push(format!(
+                                "output \"{name}\" exists in FMI 2.0 but depends on \"{on}\", \
+                                 which does not"
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+fn terminal_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
+    for terminal in table.info.terminals {
+        if terminal.members.is_empty() {
+            problems.push(format!("terminal \"{}\" has no member", terminal.name));
+        }
+        for member in terminal.members {
+            if table.find(member).is_none() {
+                problems.push(format!(
+                    "terminal \"{}\": member \"{member}\" is not a variable",
+                    terminal.name
+                ));
+            }
+        }
+    }
+}
+
+/// A C identifier: a letter or `_`, then letters, digits and `_`.
+pub fn is_c_identifier(text: &str) -> bool {
+    let mut bytes = text.bytes();
+    matches!(bytes.next(), Some(b) if b == b'_' || b.is_ascii_alphabetic())
+        && bytes.all(|b| b == b'_' || b.is_ascii_alphanumeric())
+}
