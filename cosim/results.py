@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import gzip
+import os
 from pathlib import Path
 from typing import Mapping
 
 import numpy as np
 
-#: The shared golden data, beside the repository (../shared/golden from the repo root).
-GOLDEN_DIR = Path(__file__).resolve().parent.parent.parent / "shared" / "golden"
+#: The repository root (this file is ``<repo>/cosim/results.py``).
+REPO_ROOT = Path(__file__).resolve().parent.parent
+#: The environment variable that points the golden-data readers at another folder holding the
+#: same files (the Rust readers honour it too: ``test_support::golden_dir``).
+GOLDEN_DIR_VARIABLE = "FMU_GOLDEN_DIR"
 
 
 def read_csv(path: str | Path) -> dict[str, np.ndarray]:
@@ -47,11 +51,22 @@ def grid_rows(time: np.ndarray, interval: float) -> np.ndarray:
     return idx
 
 
+def golden_dir() -> Path:
+    """The folder of the golden data: ``$FMU_GOLDEN_DIR`` when set (and not empty), else the
+    repository's ``tests/golden`` (see its README for provenance and tolerances)."""
+    override = os.environ.get(GOLDEN_DIR_VARIABLE)
+    return Path(override) if override else REPO_ROOT / "tests" / "golden"
+
+
 def golden_path(name: str) -> Path:
     """Path of a golden file; FileNotFoundError saying where it was looked for."""
-    p = GOLDEN_DIR / name
+    folder = golden_dir()
+    p = folder / name
     if not p.is_file():
-        raise FileNotFoundError(f"golden file {p} is missing (expected the shared golden data at {GOLDEN_DIR})")
+        source = (f"{GOLDEN_DIR_VARIABLE} = {folder}" if os.environ.get(GOLDEN_DIR_VARIABLE)
+                  else "the repository's tests/golden")
+        raise FileNotFoundError(f"golden file {p} is missing (looked in {source}; the golden data is committed in "
+                                f"tests/golden/, {GOLDEN_DIR_VARIABLE} points the readers at another folder)")
     return p
 
 

@@ -13,17 +13,16 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
-GOLDEN = Path(__file__).resolve().parent / ".." / ".." / ".." / "shared" / "golden"
 
 from cosim import claims as cl  # noqa: E402
-from cosim.results import read_csv  # noqa: E402
+from cosim.results import golden_path, read_csv  # noqa: E402
 
 
 def _golden(name: str) -> dict[str, np.ndarray]:
-    p = GOLDEN / name
-    if not p.is_file():
-        pytest.fail(f"golden file missing: {p.resolve()} (the shared golden data must sit beside the repo)")
-    return read_csv(p)
+    try:
+        return read_csv(golden_path(name))
+    except FileNotFoundError as e:
+        pytest.fail(str(e))
 
 
 @pytest.fixture(scope="module")

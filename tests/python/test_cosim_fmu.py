@@ -21,22 +21,21 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
-GOLDEN = Path(__file__).resolve().parent / ".." / ".." / ".." / "shared" / "golden"
 
 from cosim import claims as cl  # noqa: E402
 from cosim.driver import RunResult, run  # noqa: E402
 from cosim.modeldesc import read_model_description  # noqa: E402
-from cosim.results import grid_rows, read_csv  # noqa: E402
+from cosim.results import golden_path, grid_rows, read_csv  # noqa: E402
 from cosim.scenario import apply_set, builtin_scenario  # noqa: E402
 
 H = 1e-4
 
 
 def _golden(name: str) -> dict[str, np.ndarray]:
-    p = GOLDEN / name
-    if not p.is_file():
-        pytest.fail(f"golden file missing: {p.resolve()}")
-    return read_csv(p)
+    try:
+        return read_csv(golden_path(name))
+    except FileNotFoundError as e:
+        pytest.fail(str(e))
 
 
 def adaptation_parameter(controller_fmu: Path) -> tuple[str, int] | None:

@@ -1,8 +1,8 @@
-//! The golden data of `../shared/golden/` (see its README for provenance and tolerances).
+//! The golden data of `tests/golden/` (see its README for provenance and tolerances), found
+//! through [`test_support::golden_dir`].
 
 use std::collections::HashMap;
 use std::io::Read;
-use std::path::PathBuf;
 
 /// A golden CSV: columns by name.
 pub struct Golden {
@@ -10,15 +10,16 @@ pub struct Golden {
 }
 
 impl Golden {
-    /// Reads `../shared/golden/<file>` (gzip CSV). CI lays `shared/` beside the clone.
+    /// Reads `<golden dir>/<file>` (gzip CSV): `tests/golden/` of the repository, or
+    /// `$FMU_GOLDEN_DIR` when set.
     pub fn load(file: &str) -> Result<Self, String> {
-        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../../shared/golden")
-            .join(file);
+        let path = test_support::golden_dir().join(file);
         let raw = std::fs::read(&path).map_err(|e| {
             format!(
-                "{}: {e} (the golden data lives in shared/golden beside the repository)",
-                path.display()
+                "{}: {e} (the golden data is committed in tests/golden/ of the repository; \
+                 {} points the tests at another folder)",
+                path.display(),
+                test_support::GOLDEN_DIR_VARIABLE
             )
         })?;
         let mut text = String::new();

@@ -1,5 +1,5 @@
 //! The monolithic closed loop (no FMI) against the independent golden data of case 1, with the
-//! tolerances of `../shared/golden/README.md`.
+//! tolerances of `tests/golden/README.md`.
 #![allow(clippy::expect_used)] // test helpers: a failed expectation is the test failure
 
 use controller_model::AdaptationMethod;

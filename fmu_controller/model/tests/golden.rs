@@ -1,9 +1,10 @@
 //! The first row (t = 0) of the golden case-1 data against this crate, to 1e-9 relative.
 //!
-//! Provenance: `shared/golden/` was produced by an independent Python implementation of
-//! MODEL.md (golden/README.md). At t = 0 the co-simulation and the continuous run share the
-//! state (case-1 q = [−1.8, 0.8, −0.6], q̇ = 0, I = 0.1, every adaptive element 0.1), so the
-//! continuous file's first row supplies the columns that the co-simulation file lacks.
+//! Provenance: the golden data (`tests/golden/` of the repository, found through
+//! `test_support::golden_dir`) was produced by an independent Python implementation of
+//! MODEL.md (tests/golden/README.md). At t = 0 the co-simulation and the continuous run share
+//! the state (case-1 q = [−1.8, 0.8, −0.6], q̇ = 0, I = 0.1, every adaptive element 0.1), so
+//! the continuous file's first row supplies the columns that the co-simulation file lacks.
 //!
 //! Tolerance 1e-9 relative: the files carry 11 significant digits (rounding ≤ 5e-11 relative),
 //! and both implementations evaluate the same closed-form expressions in f64.
@@ -12,25 +13,21 @@
 mod common;
 
 use std::io::{BufRead, BufReader};
-use std::path::PathBuf;
 
 use common::case1_initial_measurement;
 use controller_model::{
     builtin_reference, evaluate, AdaptiveState, ControllerOutput, ControllerParams,
 };
 
-fn golden_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/golden")
-}
-
-/// (header, first data row) of a gzip CSV in shared/golden.
+/// (header, first data row) of a gzip CSV of the golden data.
 fn first_row(name: &str) -> Vec<(String, f64)> {
-    let path = golden_dir().join(name);
+    let path = test_support::golden_dir().join(name);
     let file = std::fs::File::open(&path).unwrap_or_else(|e| {
         panic!(
-            "golden file {} not found ({e}): the tests expect shared/ beside the repository \
-             clone (shared/golden/{name})",
-            path.display()
+            "golden file {} not found ({e}): the golden data is committed in tests/golden/ of \
+             the repository; {} points the tests at another folder",
+            path.display(),
+            test_support::GOLDEN_DIR_VARIABLE
         )
     });
     let mut lines = BufReader::new(flate2::read::GzDecoder::new(file)).lines();
