@@ -72,7 +72,7 @@ pub fn apply_section(
 
 /// Both units over the thin importer, initialized, with the value references and buffers of the
 /// exchange: the compiled master of `BENCHMARKS.md` (b). Gauss–Seidel, controller first
-/// (INTERFACE.md "The closed loop"), exactly as `cosim/driver.py` and `system_tests::master`.
+/// (docs/interface.md "The closed loop"), exactly as `cosim/driver.py` and `system_tests::master`.
 pub struct ThinLoop<'a> {
     pub plant: Instance<'a>,
     pub controller: Instance<'a>,

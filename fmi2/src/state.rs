@@ -44,7 +44,7 @@ pub enum State {
     /// fmi2CancelStep was called (never entered).
     StepCanceled,
     Terminated,
-    /// A failed computation (INTERFACE.md "Runtime rules"): only Get*, FMU states, Reset,
+    /// A failed computation (docs/interface.md "Runtime rules"): only Get*, FMU states, Reset,
     /// FreeInstance (and logging control) are accepted.
     Error,
     /// A panic was caught: only fmi2FreeInstance is accepted.

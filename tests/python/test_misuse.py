@@ -770,14 +770,35 @@ def test_too_large_communication_step_in_the_closed_loop_stops_with_the_step_siz
 
 
 def test_too_large_step_of_the_controller_alone_is_not_refused_until_a_bound_is_reached(made):
-    """A large h alone is never refused (INTERFACE.md): the step is taken; the bound is checked
-    when outputs are next computed, with q held at 0 while the reference moved away."""
+    """A large h alone is never refused (docs/interface.md): the step is taken; the bound is
+    checked when outputs are next computed, with q held at 0 while the reference moved away. The
+    inputs were set (to 0), so the message blames the step."""
     inst = made("controller")
     inst.initialize()
+    assert inst.set_reals(MEASUREMENTS, [0.0] * len(MEASUREMENTS)) == OK
     assert inst.step(2.0) == OK, inst.dump()
     assert inst.get_reals(VOLTAGES)[0] == ERROR
     assert inst.logged("is outside its constraint at t = 2 s", "communication step size is probably too large"), \
         inst.dump()
+
+
+def test_a_controller_whose_inputs_were_never_set_says_so_instead_of_blaming_the_step(made):
+    """A master that never connected q, qd, I: the joint leaves its bounds while the inputs hold
+    their start values, and the message names the unconnected inputs, not the step size."""
+    inst = made("controller")
+    inst.initialize()
+    assert inst.step(2.0) == OK, inst.dump()
+    assert inst.get_reals(VOLTAGES)[0] == ERROR
+    assert inst.logged("is outside its constraint at t = 2 s", "have not been set since it was instantiated",
+                       "Connect the plant's outputs q, qd, I"), inst.dump()
+    assert not inst.logged("communication step size is probably too large"), inst.dump()
+    # After Reset the inputs count as never set again.
+    assert inst.reset() == OK
+    inst.clear_log()
+    inst.initialize()
+    assert inst.step(2.0) == OK
+    assert inst.get_reals(VOLTAGES)[0] == ERROR
+    assert inst.logged("have not been set since it was instantiated"), inst.dump()
 
 
 # ---- 9. steps with the wrong communication point or step size ------------------------------------------

@@ -3,7 +3,7 @@
 //! - [`run_continuous`]: one continuous-time ODE (plant state, and the adaptation laws (24)
 //!   integrated together with it, no hold), with the plant crate's error-controlled
 //!   Dormand–Prince 5(4) at a tight tolerance. The project's own continuous-time reference.
-//! - [`run_sampled`]: exactly what an FMI master does with the two FMUs (MODEL.md section 4):
+//! - [`run_sampled`]: exactly what an FMI master does with the two FMUs (docs/model.md §4):
 //!   at t_k the controller reads the plant state and computes U, U is held over [t_k, t_k + h]
 //!   while the plant integrates, the adaptive states advance over the step with the inputs held.
 //!   The floor for the performance work.

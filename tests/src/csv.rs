@@ -1,4 +1,4 @@
-//! A [`Record`] as CSV with the golden data's column names (`../shared/golden/README.md`).
+//! A [`Record`] as CSV with the golden data's column names (`tests/golden/README.md`).
 
 use std::fmt::Write as _;
 

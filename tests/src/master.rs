@@ -1,5 +1,5 @@
 //! A compiled FMI master over the packaged FMUs (`target/fmu/*.fmu`), built on the `fmi` crate's
-//! importer: what is tested is what users get. It runs the closed loop of INTERFACE.md "The
+//! importer: what is tested is what users get. It runs the closed loop of docs/interface.md "The
 //! closed loop" (Gauss–Seidel, controller first) or, as an option, the Jacobi ordering of
 //! masters that exchange values after stepping both units (U then reaches the plant one step
 //! late).
@@ -34,7 +34,7 @@ pub fn fmu_path(model_identifier: &str) -> Result<PathBuf, String> {
 /// How values are exchanged at each communication point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ordering {
-    /// Read the plant, set the controller, read U, set the plant, then step both (INTERFACE.md).
+    /// Read the plant, set the controller, read U, set the plant, then step both (docs/interface.md).
     GaussSeidel,
     /// Step both, then exchange: the plant receives U(t_k − h) over [t_k, t_k + h].
     Jacobi,

@@ -36,7 +36,7 @@ fn joints(base: &str) -> Vec<String> {
     (1..=3).map(|i| format!("{base}[{i}]")).collect()
 }
 
-/// One closed loop of INTERFACE.md "The closed loop", stepped by [`ClosedLoop::step`].
+/// One closed loop of docs/interface.md "The closed loop", stepped by [`ClosedLoop::step`].
 struct ClosedLoop<'s> {
     plant: Session<'s>,
     controller: Session<'s>,

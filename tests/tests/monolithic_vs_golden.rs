@@ -78,7 +78,7 @@ fn worst_u(record: &Record, golden: &Golden, from: f64) -> f64 {
 #[test]
 fn sampled_loop_with_euler_adaptation_matches_the_golden_cosimulation() {
     // Like for like: the golden co-simulation used explicit Euler adaptation at t_k and an
-    // accurate plant integration. golden/README.md: max |Δq| ≤ 1e-6, max |ΔU| ≤ 1e-3 V.
+    // accurate plant integration. tests/golden/README.md: max |Δq| ≤ 1e-6, max |ΔU| ≤ 1e-3 V.
     let golden = Golden::load("case1_cosim_h1e-4.csv.gz").expect("golden data");
     let mut setup = case1();
     setup.controller.params.adaptation = AdaptationMethod::ExplicitEuler;
@@ -93,7 +93,7 @@ fn sampled_loop_with_euler_adaptation_matches_the_golden_cosimulation() {
 
 #[test]
 fn sampled_loop_with_exact_hold_adaptation_matches_the_golden_cosimulation() {
-    // golden/README.md: a different integration of the adaptive states over the step gets
+    // tests/golden/README.md: a different integration of the adaptive states over the step gets
     // max |Δq| ≤ 3e-5 and max |ΔU| ≤ 1e-3 V for t ≥ 0.1 s.
     let golden = Golden::load("case1_cosim_h1e-4.csv.gz").expect("golden data");
     let setup = case1();

@@ -135,7 +135,7 @@ fn case1_through_the_fmus_equals_the_monolithic_sampled_loop() {
 
 #[test]
 fn case1_through_the_fmus_with_euler_adaptation_matches_the_golden_cosimulation() {
-    // golden/README.md, like for like (explicit Euler adaptation at t_k): max |Δq| ≤ 1e-6,
+    // tests/golden/README.md, like for like (explicit Euler adaptation at t_k): max |Δq| ≤ 1e-6,
     // max |ΔU| ≤ 1e-3 V.
     let (plant, controller) = units();
     let mut case1 = scenario("case1");
@@ -167,7 +167,7 @@ fn cosimulation_converges_to_the_continuous_loop_at_first_order() {
     // O(h) + O(h²). Halving h must divide the error by about 2: each ratio within [1.7, 2.5]
     // (measured 2.07/2.44 at the coarsest pair, where the O(h²) term still shows after 2 s,
     // falling to 1.98/2.06 at the finest), and the finest ratio within [1.8, 2.2]. h = 2e-4 is
-    // left out: too close to the stability limit of MODEL.md 4 to be in the asymptotic range.
+    // left out: too close to the stability limit of docs/model.md §4 to be in the asymptotic range.
     let (plant, controller) = units();
     let case1 = scenario("case1");
     let reference = continuous("case1");
@@ -200,7 +200,7 @@ fn cosimulation_converges_to_the_continuous_loop_at_first_order() {
             "finest ratio {ratio} is not first order"
         );
     }
-    // golden/README.md: at h = 1e-4 max |Δq| ≤ 2e-3 before 2 s and ≤ 1e-5 after.
+    // tests/golden/README.md: at h = 1e-4 max |Δq| ≤ 2e-3 before 2 s and ≤ 1e-5 after.
     assert!(
         errors[0].0 <= 2e-3 && errors[0].1 <= 1e-5,
         "{:?}",
@@ -241,7 +241,7 @@ fn case2_through_the_fmus_agrees_with_the_continuous_loop() {
 
 #[test]
 fn a_too_large_step_stops_with_the_controller_constraint_message() {
-    // MODEL.md 4: h = 1e-3 drives case 1 out of the joint-2 bound at t ≈ 0.54 s.
+    // docs/model.md §4: h = 1e-3 drives case 1 out of the joint-2 bound at t ≈ 0.54 s.
     let (plant, controller) = units();
     let mut case1 = scenario("case1");
     case1.stop_time = 2.0;

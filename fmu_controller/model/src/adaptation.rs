@@ -1,4 +1,4 @@
-//! The adaptive states Ŵ1, Ŵ2, D̂_r, D̂_a and their laws, eq. (24) (MODEL.md 2.7), with the
+//! The adaptive states Ŵ1, Ŵ2, D̂_r, D̂_a and their laws, eq. (24) (docs/model.md §2.7), with the
 //! integration over one communication step.
 
 use crate::params::{AdaptationMethod, ControllerParams};

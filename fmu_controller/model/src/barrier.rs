@@ -6,12 +6,12 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use crate::reference::Reference;
 use crate::{Vec3, N_JOINTS};
 
-/// Barrier distances and rates (MODEL.md 2.1): k_m = k̄_o − x_d, k_n = x_d − k̲_o.
+/// Barrier distances and rates (docs/model.md §2.1): k_m = k̄_o − x_d, k_n = x_d − k̲_o.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BarrierDistances {
     /// k_m, distance from x_d up to the upper bound.
     pub upper: Vec3,
-    /// k_n, distance from x_d down to the lower bound (positive: MODEL.md's sign CHOICE).
+    /// k_n, distance from x_d down to the lower bound (positive: docs/model.md §2.1's sign choice).
     pub lower: Vec3,
     /// k̇_m.
     pub upper_rate: Vec3,
@@ -130,7 +130,7 @@ impl BarrierTrig {
         self.sin_half / self.cos_half
     }
 
-    /// 1 − sinc(πξ²), the factor of the 0/0-free α (MODEL.md 2.3); sin(πξ²) = 2 sin cos of
+    /// 1 − sinc(πξ²), the factor of the 0/0-free α (docs/model.md §2.3); sin(πξ²) = 2 sin cos of
     /// the half angle, so no further trigonometric call is needed off the series branch.
     #[inline]
     pub fn one_minus_sinc_of_pi_xi_squared(&self, xi: f64) -> f64 {

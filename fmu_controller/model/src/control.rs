@@ -1,5 +1,5 @@
 //! One evaluation of the controller at a communication point: eqs. (6), (10), (16)–(17),
-//! (20)–(21) (MODEL.md 2.2–2.5).
+//! (20)–(21) (docs/model.md §2.2–2.5).
 
 use nalgebra::SVector;
 
@@ -40,7 +40,7 @@ fn joint_barrier(
         xi,
         kind,
     };
-    // k_m = k̄_o − x_d, k_n = x_d − k̲_o (MODEL.md 2.1).
+    // k_m = k̄_o − x_d, k_n = x_d − k̲_o (docs/model.md §2.1).
     let k_m = r.k_upper[i] - r.x_d[i];
     let k_n = r.x_d[i] - r.k_lower[i];
     if !(is_positive(k_m) && is_positive(k_n)) {

@@ -145,13 +145,14 @@ impl ConstraintViolation {
     }
 
     /// The message for a joint that left its bounds during the run: the facts, then that the
-    /// communication step is probably too large (MODEL.md section 4).
+    /// communication step is probably too large (docs/model.md §4).
     pub fn run_time_message(&self) -> String {
         let advice = match self.kind {
             ViolationKind::OutsideBounds => "The communication step size is probably too large: \
                  the voltage held over each step destabilises the fast electro-mechanical mode of \
                  the motors and arm (for the paper's arm h <= 2e-4 s works, h = 1e-4 s is the \
-                 default, h = 1e-3 s fails; see MODEL.md section 4). Use a smaller step."
+                 default, h = 1e-3 s fails; see docs/model.md §4 in the \
+                 fmu-barrier-control repository). Use a smaller step."
                 .to_owned(),
             ViolationKind::DegenerateBounds => self.degenerate_advice(),
             ViolationKind::NonFinite { .. } => self.non_finite_advice(),
@@ -176,7 +177,7 @@ impl fmt::Display for ConstraintViolation {
                 f,
                 "{}. At the start time: change a_u/a_l/a_o of eq. (33) or q0. During the run: \
                  the communication step is probably too large (for the paper's arm h <= 2e-4 s \
-                 works; MODEL.md section 4).",
+                 works; docs/model.md §4 in the fmu-barrier-control repository).",
                 self.facts()
             ),
             ViolationKind::DegenerateBounds => {

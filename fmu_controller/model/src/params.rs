@@ -73,7 +73,7 @@ pub struct ControllerParams {
     pub u_m: Vec3,
     /// K_N > 0, motor torque constant as the controller knows it, eqs. (16), (20).
     pub kn: Vec3,
-    /// Centre of the first RBF node, c_1 (MODEL.md 2.6).
+    /// Centre of the first RBF node, c_1 (docs/model.md §2.6).
     pub nn_center_min: f64,
     /// Centre of the last RBF node, c_l (> c_1).
     pub nn_center_max: f64,
@@ -106,8 +106,8 @@ pub struct ControllerParams {
 }
 
 impl Default for ControllerParams {
-    /// MODEL.md 2.8 gains, case-1 bounds (MODEL.md section 3), INTERFACE.md trajectory defaults,
-    /// initial adaptive values 0.1 (MODEL.md 2.7).
+    /// docs/model.md §2.8 gains, case-1 bounds (docs/model.md §3), docs/interface.md trajectory defaults,
+    /// initial adaptive values 0.1 (docs/model.md §2.7).
     fn default() -> Self {
         ControllerParams {
             k1: Vec3::repeat(3.0),

@@ -1,4 +1,4 @@
-//! Gaussian RBF networks, eqs. (17), (21) (MODEL.md 2.6): one basis vector per network, shared by
+//! Gaussian RBF networks, eqs. (17), (21) (docs/model.md §2.6): one basis vector per network, shared by
 //! all joints, h_j(Z) = exp(−‖Z − c_j 𝟙‖²/ψ²), j = 1..l.
 
 use nalgebra::SVector;

@@ -1,4 +1,4 @@
-//! The reference x_d and the time-varying asymmetric bounds k̄_o, k̲_o, eq. (33) (MODEL.md 2.1).
+//! The reference x_d and the time-varying asymmetric bounds k̄_o, k̲_o, eq. (33) (docs/model.md §2.1).
 
 use serde::{Deserialize, Serialize};
 
@@ -18,7 +18,7 @@ pub(crate) fn exp_clamped(x: f64) -> f64 {
     x.min(EXP_ARG_MAX).exp()
 }
 
-/// The reference and its bounds at one instant (the `ref_*` inputs of INTERFACE.md).
+/// The reference and its bounds at one instant (the `ref_*` inputs of docs/interface.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Reference {
     /// x_d, the desired joint position.

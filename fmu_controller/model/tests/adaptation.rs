@@ -203,8 +203,8 @@ fn exact_hold_limits() {
 
 #[test]
 fn initial_state_and_norms() {
-    // MODEL.md 2.7: every element starts at 0.1; ‖Ŵ‖_F = 0.1 √(l n) = 0.1 √30 = 0.5477225575
-    // (golden/README.md's W1_norm at t = 0). One sqrt: 1e-15 relative.
+    // docs/model.md §2.7: every element starts at 0.1; ‖Ŵ‖_F = 0.1 √(l n) = 0.1 √30 = 0.5477225575
+    // (tests/golden/README.md's W1_norm at t = 0). One sqrt: 1e-15 relative.
     let p = ControllerParams::default();
     let a = AdaptiveState::initial(&p);
     assert!(a.w1.iter().chain(a.w2.iter()).all(|&w| w == 0.1));

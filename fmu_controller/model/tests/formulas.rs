@@ -1,6 +1,6 @@
-//! Each formula of MODEL.md section 2 against an independent evaluation written here: hand-derived
+//! Each formula of docs/model.md §2 against an independent evaluation written here: hand-derived
 //! values, or a literal transcription of the paper's form (eqs. (6), (10), (16), (17), (20),
-//! (21), the RBF of MODEL.md 2.6).
+//! (21), the RBF of docs/model.md §2.6).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure should stop the test
 
 mod common;
@@ -138,9 +138,9 @@ fn resting_reference() -> Reference {
 
 #[test]
 fn barrier_coordinate_case1_hand_values_both_signs() {
-    // Hand-derived (MODEL.md 2.1, 3): at t = 0, x_d = 0, k_m = a_u + a_o, k_n = a_l + a_o, so
+    // Hand-derived (docs/model.md §2.1, 3): at t = 0, x_d = 0, k_m = a_u + a_o, k_n = a_l + a_o, so
     // ξ1 = −1.8/(1.8 + 0.2) = −0.9 (e1 < 0 → k_n), ξ2 = 0.8/(0.8 + 0.2) = 0.8 (e1 > 0 → k_m),
-    // ξ3 = −0.6/(0.6 + 0.2) = −0.75; golden/README.md lists the same ξ(0).
+    // ξ3 = −0.6/(0.6 + 0.2) = −0.75; tests/golden/README.md lists the same ξ(0).
     let p = ControllerParams::default();
     let r = builtin_reference(&p, 0.0);
     let out = evaluate(
@@ -403,7 +403,7 @@ fn sinc_series_joins_closed_form() {
 
 #[test]
 fn rbf_centres_are_uniform() {
-    // c_j = −3 + 6(j − 1)/(l − 1) (MODEL.md 2.6), hand values at the ends and the middle pair.
+    // c_j = −3 + 6(j − 1)/(l − 1) (docs/model.md §2.6), hand values at the ends and the middle pair.
     let p = ControllerParams::default();
     assert_eq!(rbf_centre(&p, 0), -3.0);
     assert_close("c_10", rbf_centre(&p, 9), 3.0, 0.0, 1e-15);

@@ -2,7 +2,7 @@
 //!
 //! Provenance: the golden data (`tests/golden/` of the repository, found through
 //! `test_support::golden_dir`) was produced by an independent Python implementation of
-//! MODEL.md (tests/golden/README.md). At t = 0 the co-simulation and the continuous run share
+//! docs/model.md (tests/golden/README.md). At t = 0 the co-simulation and the continuous run share
 //! the state (case-1 q = [−1.8, 0.8, −0.6], q̇ = 0, I = 0.1, every adaptive element 0.1), so
 //! the continuous file's first row supplies the columns that the co-simulation file lacks.
 //!

@@ -260,7 +260,7 @@ fn on_or_beyond_the_bound_is_a_violation() {
         "k_upper = 1 rad",
         "communication step",
         "2e-4",
-        "MODEL.md section 4",
+        "docs/model.md §4",
     ] {
         assert!(msg.contains(needle), "{needle:?} missing from: {msg}");
     }

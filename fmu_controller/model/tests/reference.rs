@@ -1,4 +1,4 @@
-//! The built-in reference and bounds of eq. (33) (MODEL.md 2.1, INTERFACE.md).
+//! The built-in reference and bounds of eq. (33) (docs/model.md §2.1, docs/interface.md).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure should stop the test
 
 use controller_model::{
@@ -19,7 +19,7 @@ fn assert_vec_close(what: &str, got: &Vec3, want: &Vec3, tol: f64) {
 
 #[test]
 fn case1_at_zero_is_interface_start_values() {
-    // INTERFACE.md lists the ref_* start values as the built-in case-1 reference at t = 0:
+    // docs/interface.md lists the ref_* start values as the built-in case-1 reference at t = 0:
     // x_d = 0, ẋ_d = amp·freq = [2, 0.5, 0.2], k̄_o = a_u + a_o = [0.2, 1.0, 0.2],
     // k̲_o = −a_l − a_o = [−2.0, −0.2, −0.8], k̄̇_o = −a_u + ẋ_d = [2, −0.3, 0.2],
     // k̲̇_o = a_l + ẋ_d = [3.8, 0.5, 0.8]. Sums of two decimals: 1e-15.
@@ -50,7 +50,7 @@ fn case1_at_zero_is_interface_start_values() {
 
 #[test]
 fn matches_eq33_literally_and_derivatives_are_exact() {
-    // MODEL.md 2.1's x_d = [sin(2t) e^(−0.2t), 0.5 sin t, 0.2 sin t] with the case-1 bounds,
+    // docs/model.md §2.1's x_d = [sin(2t) e^(−0.2t), 0.5 sin t, 0.2 sin t] with the case-1 bounds,
     // at several t; derivatives against a fourth-order central difference (δ = 1e-3:
     // truncation ~δ⁴/30 · |x⁽⁵⁾| ≤ 1e-12 · 32, rounding 1e-16/δ): 1e-9.
     let p = ControllerParams::default();
@@ -99,7 +99,7 @@ fn external_reference_is_used_when_selected() {
         reference_in_use(&builtin, 1.0, &external),
         builtin_reference(&builtin, 1.0)
     );
-    // Distances from the given bounds (MODEL.md 2.1): k_m = 0.5 − 0.3, k_n = 0.3 − 0,
+    // Distances from the given bounds (docs/model.md §2.1): k_m = 0.5 − 0.3, k_n = 0.3 − 0,
     // k̇_m = 0 − (−1), k̇_n = −1 − 0.1.
     let d = BarrierDistances::of(&external);
     assert_vec_close("k_m", &d.upper, &Vec3::repeat(0.2), 1e-15);

@@ -2,7 +2,7 @@
 //!
 //! Run: `cargo run --release -p plant_model --example step_cost [-- RTOL ATOL MAX_SUBSTEP]`
 //!
-//! Two input kinds, each over the case 1 start (MODEL.md 3):
+//! Two input kinds, each over the case 1 start (docs/model.md §3):
 //! - `schedule`: U piecewise constant, a few volts, changing every 10 ms (the open-loop test's
 //!   kind of input), 0.2 s;
 //! - `feedback`: U recomputed at every communication point by a saturated PD voltage law

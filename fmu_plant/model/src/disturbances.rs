@@ -1,11 +1,11 @@
-//! Disturbances and interaction force of MODEL.md 1.3 (paper Section 4). Each is switched by
+//! Disturbances and interaction force of docs/model.md §1.3 (paper Section 4). Each is switched by
 //! its `enable_*` flag in [`PlantParams`]: when off it is exactly zero.
 
 use crate::params::PlantParams;
 use crate::Vec3;
 
 /// d_r(t, q, q̇) = [2 sin t, 3 ‖q‖₂, 6 ‖q̇‖₂], the rigid-body disturbance of eq. (1)
-/// (MODEL.md 1.3; norms of the whole vectors). Zero when `enable_dr` is false.
+/// (docs/model.md §1.3; norms of the whole vectors). Zero when `enable_dr` is false.
 pub fn rigid_body_disturbance(p: &PlantParams, t: f64, q: &Vec3, qd: &Vec3) -> Vec3 {
     if !p.enable_dr {
         return Vec3::zeros();
@@ -19,7 +19,7 @@ pub(crate) fn rigid_body_disturbance_with(sin_t: f64, q: &Vec3, qd: &Vec3) -> Ve
 }
 
 /// d_a(t) = [e^(−2t), 0.2 sin t, 0.5 e^(−5t)], the armature voltage disturbance of eq. (2)
-/// (MODEL.md 1.3). Zero when `enable_da` is false.
+/// (docs/model.md §1.3). Zero when `enable_da` is false.
 pub fn armature_disturbance(p: &PlantParams, t: f64) -> Vec3 {
     if !p.enable_da {
         return Vec3::zeros();
@@ -36,7 +36,7 @@ pub(crate) fn armature_disturbance_with(sin_t: f64, t: f64) -> Vec3 {
 }
 
 /// f(q) = [2 sin q1, 2 cos q2, sin q3], the environmental (interaction) force of eq. (1)
-/// (MODEL.md 1.3; "f(t)" in the paper, a function of q in its Section 4). Zero when `enable_f`
+/// (docs/model.md §1.3; "f(t)" in the paper, a function of q in its Section 4). Zero when `enable_f`
 /// is false.
 pub fn friction_force(p: &PlantParams, q: &Vec3) -> Vec3 {
     if !p.enable_f {

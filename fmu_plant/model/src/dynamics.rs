@@ -1,7 +1,7 @@
-//! Rigid body of eq. (1) (Stanford-arm RRP, MODEL.md 1.1), motors of eq. (2) (MODEL.md 1.2) and
+//! Rigid body of eq. (1) (Stanford-arm RRP, docs/model.md §1.1), motors of eq. (2) (docs/model.md §1.2) and
 //! the state derivative ẋ = F(t, x, U, f_ext).
 //!
-//! Notation (MODEL.md 1.1): c2 = cos q2, s2 = sin q2, r = L2 + q3 (signed slider radius),
+//! Notation (docs/model.md §1.1): c2 = cos q2, s2 = sin q2, r = L2 + q3 (signed slider radius),
 //! A = m2 L2²/3 + m3 r².
 
 use nalgebra::Matrix3;
@@ -32,20 +32,20 @@ impl Geometry {
     }
 }
 
-/// M(q) = diag(A c2², A, m3), the inertia matrix of eq. (1) (MODEL.md 1.1). Positive definite
+/// M(q) = diag(A c2², A, m3), the inertia matrix of eq. (1) (docs/model.md §1.1). Positive definite
 /// for |q2| < π/2 (Property 1); singular at |q2| = π/2.
 pub fn inertia_matrix(p: &PlantParams, q: &Vec3) -> Matrix3<f64> {
     Matrix3::from_diagonal(&inertia_diagonal(p, q))
 }
 
-/// The diagonal of M(q) (MODEL.md 1.1): [A c2², A, m3].
+/// The diagonal of M(q) (docs/model.md §1.1): [A c2², A, m3].
 pub fn inertia_diagonal(p: &PlantParams, q: &Vec3) -> Vec3 {
     let geo = Geometry::new(p, q);
     Vec3::new(geo.a * geo.c2 * geo.c2, geo.a, p.m3)
 }
 
 /// C(q, q̇), the Coriolis/centrifugal matrix of eq. (1) from the Christoffel symbols of M
-/// (MODEL.md 1.1), so that Ṁ − 2C is skew-symmetric (Property 1).
+/// (docs/model.md §1.1), so that Ṁ − 2C is skew-symmetric (Property 1).
 pub fn coriolis_matrix(p: &PlantParams, q: &Vec3, qd: &Vec3) -> Matrix3<f64> {
     let geo = Geometry::new(p, q);
     let (qd1, qd2, qd3) = (qd[0], qd[1], qd[2]);
@@ -65,7 +65,7 @@ pub fn coriolis_matrix(p: &PlantParams, q: &Vec3, qd: &Vec3) -> Matrix3<f64> {
     )
 }
 
-/// C(q, q̇) q̇ in closed form (MODEL.md 1.1 multiplied out), what [`derivative`] uses:
+/// C(q, q̇) q̇ in closed form (docs/model.md §1.1 multiplied out), what [`derivative`] uses:
 /// [2 q̇1 (m3 r c2² q̇3 − A s2 c2 q̇2), A s2 c2 q̇1² + 2 m3 r q̇2 q̇3, −m3 r (c2² q̇1² + q̇2²)].
 pub fn coriolis_force(p: &PlantParams, q: &Vec3, qd: &Vec3) -> Vec3 {
     coriolis_force_with(p, &Geometry::new(p, q), qd)
@@ -83,7 +83,7 @@ fn coriolis_force_with(p: &PlantParams, geo: &Geometry, qd: &Vec3) -> Vec3 {
     )
 }
 
-/// G(q) = [0, (m2 L2/2 + m3 r) g c2, m3 g s2], the gravity vector of eq. (1) (MODEL.md 1.1);
+/// G(q) = [0, (m2 L2/2 + m3 r) g c2, m3 g s2], the gravity vector of eq. (1) (docs/model.md §1.1);
 /// G = ∂P/∂q for [`potential_energy`].
 pub fn gravity_vector(p: &PlantParams, q: &Vec3) -> Vec3 {
     gravity_vector_with(p, &Geometry::new(p, q))
@@ -99,7 +99,7 @@ fn gravity_vector_with(p: &PlantParams, geo: &Geometry) -> Vec3 {
 
 /// P(q), potential energy (J) with the base as zero height: link 1's centre at L1/2, joint 2 at
 /// L1, link 2's centre at height L1 + (L2/2) s2 and the slider at L1 + r s2:
-/// P = g (m1 L1/2 + (m2 + m3) L1 + (m2 L2/2 + m3 r) s2). ∂P/∂q = G(q) (MODEL.md 1.1).
+/// P = g (m1 L1/2 + (m2 + m3) L1 + (m2 L2/2 + m3 r) s2). ∂P/∂q = G(q) (docs/model.md §1.1).
 pub fn potential_energy(p: &PlantParams, q: &Vec3) -> f64 {
     let geo = Geometry::new(p, q);
     p.g * (p.m1 * p.l1 / 2.0
@@ -122,9 +122,9 @@ pub fn motor_torque(p: &PlantParams, i: &Vec3) -> Vec3 {
     p.kn.component_mul(i)
 }
 
-/// ẋ = [q̇, q̈, İ] of the plant at time t with inputs held (eqs. (1), (2); MODEL.md 1.1–1.3):
+/// ẋ = [q̇, q̈, İ] of the plant at time t with inputs held (eqs. (1), (2); docs/model.md §1.1–1.3):
 ///
-/// M(q) q̈ = K_N I − d_r − f + f_ext − C(q, q̇) q̇ − G(q)   (f_ext: INTERFACE.md),
+/// M(q) q̈ = K_N I − d_r − f + f_ext − C(q, q̇) q̇ − G(q)   (f_ext: docs/interface.md),
 /// L İ = U − R I − K_e q̇ − d_a.
 ///
 /// M is diagonal, so q̈ is a component-wise division (no matrix inverse). At |q2| = π/2 the

@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::Vec3;
 
-/// Margin to the singularity of M(q) at |q2| = π/2 (MODEL.md 1.1: M11 = A cos² q2).
+/// Margin to the singularity of M(q) at |q2| = π/2 (docs/model.md §1.1: M11 = A cos² q2).
 ///
 /// [`crate::step()`] refuses a state with |q2| ≥ π/2 − `Q2_SINGULARITY_MARGIN`, where
 /// cos q2 ≤ 1e-6 and M11 ≤ 1e-12 A: there joint 1 has (numerically) no inertia left and its
@@ -66,7 +66,7 @@ impl IntegratorSettings {
     }
 }
 
-/// Plant parameters: rigid body (MODEL.md 1.1), motors (1.2), disturbance switches (1.3) and the
+/// Plant parameters: rigid body (docs/model.md §1.1), motors (1.2), disturbance switches (1.3) and the
 /// integrator. Field names are the paper's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantParams {
@@ -90,18 +90,18 @@ pub struct PlantParams {
     pub ke: Vec3,
     /// K_N (N·m/A; N/A for joint 3), torque constant τ = K_N I, eq. (2).
     pub kn: Vec3,
-    /// Switch for d_r (MODEL.md 1.3).
+    /// Switch for d_r (docs/model.md §1.3).
     pub enable_dr: bool,
-    /// Switch for d_a (MODEL.md 1.3).
+    /// Switch for d_a (docs/model.md §1.3).
     pub enable_da: bool,
-    /// Switch for f (MODEL.md 1.3).
+    /// Switch for f (docs/model.md §1.3).
     pub enable_f: bool,
     /// Integrator tolerances and largest sub-step.
     pub integrator: IntegratorSettings,
 }
 
 impl Default for PlantParams {
-    /// The paper's values (Section 4; MODEL.md 1.1, 1.2), g = 9.81, every disturbance on.
+    /// The paper's values (Section 4; docs/model.md §1.1, §1.2), g = 9.81, every disturbance on.
     fn default() -> Self {
         Self {
             m1: 2.0,

@@ -1,4 +1,4 @@
-//! State x = [q, q̇, I] (MODEL.md 1.4) and the inputs held over a step.
+//! State x = [q, q̇, I] (docs/model.md §1.4) and the inputs held over a step.
 
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
@@ -8,7 +8,7 @@ use crate::Vec3;
 /// The 9 state values stacked as one vector, `[q, q̇, I]`, as the integrator sees them.
 pub type StateVector = SVector<f64, 9>;
 
-/// x = [q, q̇, I] (MODEL.md 1.4): joint positions (rad, rad, m), velocities (rad/s, rad/s,
+/// x = [q, q̇, I] (docs/model.md §1.4): joint positions (rad, rad, m), velocities (rad/s, rad/s,
 /// m/s) and armature currents (A).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantState {
@@ -65,12 +65,12 @@ pub(crate) fn component_name(index: usize) -> (&'static str, usize) {
     (QUANTITY_NAMES[(index / 3).min(2)], index % 3 + 1)
 }
 
-/// Inputs held constant over a communication step (zero-order hold, MODEL.md 4).
+/// Inputs held constant over a communication step (zero-order hold, docs/model.md §4).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlantInputs {
     /// U (V), armature voltages, eq. (2).
     pub u: Vec3,
     /// f_ext (N·m; N for joint 3), external generalized force, positive along the joint:
-    /// M q̈ + C q̇ + G = K_N I − d_r − f + f_ext (INTERFACE.md).
+    /// M q̈ + C q̇ + G = K_N I − d_r − f + f_ext (docs/interface.md).
     pub f_ext: Vec3,
 }

@@ -1,4 +1,4 @@
-//! One communication step of the plant: inputs held from t to exactly t + h (MODEL.md 4),
+//! One communication step of the plant: inputs held from t to exactly t + h (docs/model.md §4),
 //! integrated by the Dormand–Prince 5(4) pair of `integrator.rs`.
 
 use crate::dynamics::derivative;
@@ -26,7 +26,7 @@ pub enum PlantError {
     /// |q2| reached π/2 − [`crate::Q2_SINGULARITY_MARGIN`], where M(q) becomes singular.
     #[error(
         "joint {joint}: q[2] = {q2} rad reached abs(q[2]) >= pi/2 - 1e-6 at t = {time} s; \
-         the inertia matrix M(q) is singular at abs(q[2]) = pi/2 (M11 = A cos^2 q2, MODEL.md 1.1)"
+         the inertia matrix M(q) is singular at abs(q[2]) = pi/2 (M11 = A cos^2 q2, eq. (1))"
     )]
     SingularInertia {
         /// Always 2: the elevation joint.

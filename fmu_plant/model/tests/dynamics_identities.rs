@@ -1,6 +1,6 @@
-//! Algebraic identities of the rigid body (MODEL.md 1.1, Property 1), an independent check of
+//! Algebraic identities of the rigid body (docs/model.md §1.1, Property 1), an independent check of
 //! M and P against a point-mass/rod model of the arm, and the input and disturbance terms of
-//! the derivative (MODEL.md 1.2, 1.3, INTERFACE.md f_ext sign).
+//! the derivative (docs/model.md §1.2, §1.3, docs/interface.md f_ext sign).
 
 use nalgebra::{Matrix3, Vector3};
 use plant_model::{
@@ -47,7 +47,7 @@ proptest! {
         prop_assert!(m.cholesky().is_some());
     }
 
-    /// G(q) = ∂P/∂q (MODEL.md 1.1), central differences.
+    /// G(q) = ∂P/∂q (docs/model.md §1.1), central differences.
     #[test]
     fn gravity_is_gradient_of_potential(
         q1 in -3.2_f64..3.2, q2 in -1.5_f64..1.5, q3 in -0.6_f64..0.6
@@ -67,7 +67,7 @@ proptest! {
         }
     }
 
-    /// C q̇ in closed form (used by the derivative) equals the MODEL.md matrix times q̇.
+    /// C q̇ in closed form (used by the derivative) equals the matrix of docs/model.md §1.1 times q̇.
     #[test]
     fn coriolis_force_is_matrix_times_velocity(
         q1 in -3.2_f64..3.2, q2 in -1.5_f64..1.5, q3 in -0.6_f64..0.6,
@@ -146,14 +146,14 @@ fn inertia_rate_minus_twice_coriolis_is_skew_along_trajectories() {
 }
 
 /// Position of a point at distance `s` along link 2 from the joint-2 axis (s = r for the slider):
-/// (s c2 cos q1, s c2 sin q1, L1 + s s2), the Stanford-arm geometry of MODEL.md 1.1.
+/// (s c2 cos q1, s c2 sin q1, L1 + s s2), the Stanford-arm geometry of docs/model.md §1.1.
 fn point_on_link2(p: &PlantParams, q: &Vec3, s: f64) -> Vector3<f64> {
     let (s1, c1) = q[0].sin_cos();
     let (s2, c2) = q[1].sin_cos();
     Vector3::new(s * c2 * c1, s * c2 * s1, p.l1 + s * s2)
 }
 
-/// T and P of MODEL.md 1.1 against an independent model: the slider as a point mass and link 2
+/// T and P of docs/model.md §1.1 against an independent model: the slider as a point mass and link 2
 /// as a uniform rod (Gauss–Legendre points along it), velocities by differentiating positions.
 /// This checks the Stanford-arm M and the heights behind G, not only their internal consistency.
 #[test]
@@ -210,7 +210,7 @@ fn sample_state() -> PlantState {
     }
 }
 
-/// f_ext enters with a plus sign: M q̈ = … + f_ext (INTERFACE.md), so a force F on joint j adds
+/// f_ext enters with a plus sign: M q̈ = … + f_ext (docs/interface.md), so a force F on joint j adds
 /// exactly F / M_jj to q̈_j and nothing elsewhere; U adds U/L to İ.
 #[test]
 fn external_force_and_voltage_enter_with_their_signs() {
@@ -266,7 +266,7 @@ fn disturbance_switches_remove_exactly_their_term() {
     let d_r = rigid_body_disturbance(&all_on, t, &x.q, &x.qd);
     let d_a = armature_disturbance(&all_on, t);
     let f = friction_force(&all_on, &x.q);
-    // MODEL.md 1.3 values at this state, written out.
+    // docs/model.md §1.3 values at this state, written out.
     let expected_d_r = Vec3::new(2.0 * t.sin(), 3.0 * x.q.norm(), 6.0 * x.qd.norm());
     let expected_d_a = Vec3::new((-2.0 * t).exp(), 0.2 * t.sin(), 0.5 * (-5.0 * t).exp());
     let expected_f = Vec3::new(2.0 * x.q[0].sin(), 2.0 * x.q[1].cos(), x.q[2].sin());

@@ -1,5 +1,5 @@
 //! The plant's open-loop trajectory under a held-input schedule against the independent scipy
-//! reference of `tests/reference/` (MODEL.md equations transcribed separately in Python,
+//! reference of `tests/reference/` (the equations of docs/model.md transcribed separately in Python,
 //! DOP853 rtol 1e-12 atol 1e-14, integrated segment by segment; provenance in the script).
 //!
 //! Requirement (issue 2): |Δx| ≤ 1e-6 (1 + |x|) for each of q, q̇, I over 0.2 s at h = 1e-4 and
@@ -61,7 +61,7 @@ fn matches_reference_at_h_1e_2() {
     check("zero_fext", 1e-2);
 }
 
-/// A held external force too: pins the sign of f_ext (INTERFACE.md) against the independent
+/// A held external force too: pins the sign of f_ext (docs/interface.md) against the independent
 /// transcription, at the default and a long step.
 #[test]
 fn matches_reference_with_external_force() {

@@ -7,7 +7,7 @@ use controller_model::{
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Case 1 initial plant state (MODEL.md section 3): q = [−1.8, 0.8, −0.6], q̇ = 0, I = 0.1.
+/// Case 1 initial plant state (docs/model.md §3): q = [−1.8, 0.8, −0.6], q̇ = 0, I = 0.1.
 pub fn case1_initial_measurement() -> Measurement {
     Measurement {
         q: Vec3::new(-1.8, 0.8, -0.6),
@@ -16,7 +16,7 @@ pub fn case1_initial_measurement() -> Measurement {
     }
 }
 
-/// Case 2 bounds (MODEL.md section 3) on top of the defaults.
+/// Case 2 bounds (docs/model.md §3) on top of the defaults.
 pub fn case2_params() -> ControllerParams {
     ControllerParams {
         a_u: Vec3::new(0.0, 0.1, 0.0),
@@ -27,7 +27,7 @@ pub fn case2_params() -> ControllerParams {
 }
 
 /// (k_b, k̇_b) for joint i computed from the paper's definitions in the test itself:
-/// k_b = k̄_o − x_d if e1 > 0, else x_d − k̲_o (MODEL.md 2.1, 2.2).
+/// k_b = k̄_o − x_d if e1 > 0, else x_d − k̲_o (docs/model.md §2.1, §2.2).
 pub fn barrier_of(r: &Reference, e1: f64, i: usize) -> (f64, f64) {
     if e1 > 0.0 {
         (r.k_upper[i] - r.x_d[i], r.k_upper_dot[i] - r.x_d_dot[i])

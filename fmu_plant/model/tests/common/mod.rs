@@ -87,7 +87,7 @@ pub fn input_schedule(scenario: &str) -> Vec<PlantInputs> {
     schedule
 }
 
-/// Case 1 initial state (MODEL.md 3), the reference's x(0).
+/// Case 1 initial state (docs/model.md §3), the reference's x(0).
 pub fn case1_initial_state() -> PlantState {
     PlantState {
         q: Vec3::new(-1.8, 0.8, -0.6),
@@ -106,7 +106,7 @@ pub fn scheduled_input(schedule: &[PlantInputs], k: usize, h: f64) -> PlantInput
 
 /// Steps from the case 1 state with the scenario's schedule at communication step h; returns
 /// the states at the times t_k = k h (t computed as k h, not a running sum, like an FMI master
-/// following INTERFACE.md "Runtime rules").
+/// following docs/interface.md "Runtime rules").
 pub fn simulate_schedule(
     p: &PlantParams,
     schedule: &[PlantInputs],
