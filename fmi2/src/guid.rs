@@ -21,8 +21,7 @@ pub fn guid<M: FmuModel>() -> &'static str {
     if let Some((_, guid)) = entries.iter().find(|(id, _)| *id == key) {
         return guid;
     }
-    let guid: &'static str =
-        Box::leak(model_description::guid::guid(M::table()).into_boxed_str());
+    let guid: &'static str = Box::leak(model_description::guid::guid(M::table()).into_boxed_str());
     entries.push((key, guid));
     guid
 }

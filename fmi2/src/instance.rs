@@ -366,8 +366,7 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2DoStep: the time rule, then the step on a copy, committed on success.
     pub(crate) fn do_step(&mut self, point: f64, step: f64) -> Outcome {
         let time = self.core.time;
-        let end =
-            check_step(time, self.core.stop_time, point, step).map_err(Fault::Refused)?;
+        let end = check_step(time, self.core.stop_time, point, step).map_err(Fault::Refused)?;
         let mut next = self.core.model.clone();
         if self.core.dirty {
             if let Err(error) = next.update_outputs(time, Phase::Stepping) {

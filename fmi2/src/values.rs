@@ -45,7 +45,12 @@ impl BaseKind for Real {
         }
     }
 
-    fn check<M>(variable: &Variable<M>, element: usize, name: &str, value: f64) -> Result<(), String> {
+    fn check<M>(
+        variable: &Variable<M>,
+        element: usize,
+        name: &str,
+        value: f64,
+    ) -> Result<(), String> {
         match &variable.value {
             Value::Real { rule, .. } => rule.of(element).violation(name, value).map_or(Ok(()), Err),
             _ => Ok(()),

@@ -102,7 +102,10 @@ fn variable_problems<M>(
     }
     match variable.causality {
         Causality::Parameter => {
-            if !matches!(variable.variability, Variability::Fixed | Variability::Tunable) {
+            if !matches!(
+                variable.variability,
+                Variability::Fixed | Variability::Tunable
+            ) {
                 problems.push(format!("parameter \"{name}\" must be fixed or tunable"));
             }
         }

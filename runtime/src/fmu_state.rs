@@ -175,7 +175,10 @@ mod tests {
             }
         }
         for len in 0..blob.len() {
-            assert!(decode(&blob[..len], FMI2, GUID).is_err(), "truncated to {len}");
+            assert!(
+                decode(&blob[..len], FMI2, GUID).is_err(),
+                "truncated to {len}"
+            );
         }
         let mut padded = blob.clone();
         padded.push(0);
@@ -185,9 +188,7 @@ mod tests {
         let future = encode(FMI2, FORMAT_VERSION + 1, GUID, b"{\"x\":1}");
         assert!(matches!(decode(&future, FMI2, GUID), Err(e) if e.contains("version 2")));
         let other_standard = encode(FMI3, FORMAT_VERSION, GUID, b"{\"x\":1}");
-        assert!(
-            matches!(decode(&other_standard, FMI2, GUID), Err(e) if e.contains("FMI 3.0 FMU"))
-        );
+        assert!(matches!(decode(&other_standard, FMI2, GUID), Err(e) if e.contains("FMI 3.0 FMU")));
         assert!(decode(&other_standard, FMI3, GUID).is_ok());
     }
 }

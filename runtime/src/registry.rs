@@ -84,7 +84,14 @@ mod tests {
     #[test]
     fn foreign_and_misaligned_handles_name_nothing() {
         let handle = register(0x2000).unwrap();
-        for bad in [0, 1, handle + 1, handle - 1, usize::MAX, &NEXT as *const _ as usize] {
+        for bad in [
+            0,
+            1,
+            handle + 1,
+            handle - 1,
+            usize::MAX,
+            &NEXT as *const _ as usize,
+        ] {
             assert_eq!(lookup(bad), None, "{bad:#x}");
             assert_eq!(unregister(bad), None, "{bad:#x}");
         }

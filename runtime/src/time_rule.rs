@@ -29,12 +29,7 @@ pub fn check_experiment(start_time: f64, stop_time: Option<f64>) -> Result<(), S
 /// time `stop_time`, and returns where the step ends (`point + step`, never a running sum).
 // `!(a <= b)` on purpose: it is true when either side is NaN.
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
-pub fn check_step(
-    time: f64,
-    stop_time: Option<f64>,
-    point: f64,
-    step: f64,
-) -> Result<f64, String> {
+pub fn check_step(time: f64, stop_time: Option<f64>, point: f64, step: f64) -> Result<f64, String> {
     if !((point - time).abs() <= time_tolerance(time)) {
         return Err(format!(
             "currentCommunicationPoint = {point} is not the instance's time t = {time} \

@@ -81,7 +81,11 @@ impl Unit {
 
     /// Sets a scenario section's parameters ([`crate::scenario::assignments`]) on `instance`,
     /// each by the value reference the packaged description gives its name.
-    pub fn apply(&self, instance: &mut InstanceCS, assignments: &[Assignment]) -> Result<(), String> {
+    pub fn apply(
+        &self,
+        instance: &mut InstanceCS,
+        assignments: &[Assignment],
+    ) -> Result<(), String> {
         for assignment in assignments {
             let name = &assignment.name;
             let variable = self
@@ -91,7 +95,9 @@ impl Unit {
                 .map_err(|e| format!("{name}: {e}"))?;
             let vr = [variable.value_reference];
             let status = match (&variable.elem, assignment.value) {
-                (ScalarVariableElement::Real(_), ScalarValue::Real(x)) => instance.set_real(&vr, &[x]),
+                (ScalarVariableElement::Real(_), ScalarValue::Real(x)) => {
+                    instance.set_real(&vr, &[x])
+                }
                 (ScalarVariableElement::Integer(_), ScalarValue::Integer(i)) => {
                     let value = i32::try_from(i).map_err(|e| format!("{name}: {e}"))?;
                     instance.set_integer(&vr, &[value])

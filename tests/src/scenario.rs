@@ -167,7 +167,10 @@ pub fn apply<M>(
 ) -> Result<(), String> {
     for assignment in assignments(table, entries)? {
         let element = assignment.element;
-        match (&table.variables()[assignment.variable].value, assignment.value) {
+        match (
+            &table.variables()[assignment.variable].value,
+            assignment.value,
+        ) {
             (Value::Real { access, .. }, ScalarValue::Real(x)) => {
                 if let Some(set) = access.set {
                     set(model, element, x);

@@ -10,9 +10,9 @@
 
 use std::sync::Barrier;
 
+use fmi2::{State, Status};
 use fmi2_conformance::{expect, Session, Subject};
 use model_description::BaseType;
-use fmi2::{State, Status};
 use system_tests::packaged::subject;
 
 const THREADS: usize = 8;

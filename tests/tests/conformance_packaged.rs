@@ -6,9 +6,9 @@
 use std::io::Read;
 use std::path::PathBuf;
 
+use fmi2::Status;
 use fmi2_conformance::{run_all, Api, Session, Subject};
 use model_description::BaseType;
-use fmi2::Status;
 use system_tests::master::fmu_path;
 
 /// Extracts the FMU's shared library into a fresh folder under target/ and returns its path.

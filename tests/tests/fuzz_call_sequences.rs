@@ -22,11 +22,11 @@
 
 use std::time::{Duration, Instant};
 
-use fmi2_conformance::{Session, Subject};
 use fmi2::fmi_sys::fmi2 as sys;
-use model_description::{BaseType, Causality};
 use fmi2::state::{Function, State};
 use fmi2::Status;
+use fmi2_conformance::{Session, Subject};
+use model_description::{BaseType, Causality};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use system_tests::packaged::subject;

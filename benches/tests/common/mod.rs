@@ -10,8 +10,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use fmi2_conformance::{Api, Session, Subject};
 use fmi2::{FmuModel, State};
+use fmi2_conformance::{Api, Session, Subject};
 
 /// Counts allocations and reallocations while [`COUNTING`] is on.
 pub struct Counting;
@@ -71,10 +71,7 @@ pub fn all_real_outputs(subject: &Subject) -> Vec<u32> {
     subject
         .variables
         .iter()
-        .filter(|v| {
-            v.base == model_description::BaseType::Real
-                && v.causality.is_output()
-        })
+        .filter(|v| v.base == model_description::BaseType::Real && v.causality.is_output())
         .map(|v| v.vr)
         .collect()
 }

@@ -10,9 +10,9 @@ use model_description::{BaseType, Causality, Rule, Variability};
 use super::recorder::LogRecorder;
 use super::session::{expect, status, Session};
 use super::{Check, Subject, VariableInfo};
-use fmu_runtime::fmu_state;
 use fmi2::state::{Function, State, TABLE};
 use fmi2::status::Status;
+use fmu_runtime::fmu_state;
 
 /// Every check, by name.
 pub const CHECKS: &[(&str, Check)] = &[
@@ -1298,7 +1298,12 @@ pub fn bad_serialized_states_refused(subject: &Subject) -> Result<(), String> {
     ));
     bad_blobs.push((
         "another format version".into(),
-        fmu_state::encode(fmu_state::FMI2, fmu_state::FORMAT_VERSION + 1, &subject.guid, &payload),
+        fmu_state::encode(
+            fmu_state::FMI2,
+            fmu_state::FORMAT_VERSION + 1,
+            &subject.guid,
+            &payload,
+        ),
     ));
     bad_blobs.push((
         "the same state written as an FMI 3.0 blob".into(),
@@ -1311,11 +1316,21 @@ pub fn bad_serialized_states_refused(subject: &Subject) -> Result<(), String> {
     ));
     bad_blobs.push((
         "an empty payload".into(),
-        fmu_state::encode(fmu_state::FMI2, fmu_state::FORMAT_VERSION, &subject.guid, b"{}"),
+        fmu_state::encode(
+            fmu_state::FMI2,
+            fmu_state::FORMAT_VERSION,
+            &subject.guid,
+            b"{}",
+        ),
     ));
     // Sanity: the re-encoder writes what the FMU accepts.
     let mut check = ptr::null_mut();
-    let good = fmu_state::encode(fmu_state::FMI2, fmu_state::FORMAT_VERSION, &subject.guid, &payload);
+    let good = fmu_state::encode(
+        fmu_state::FMI2,
+        fmu_state::FORMAT_VERSION,
+        &subject.guid,
+        &payload,
+    );
     ensure!(
         good == blob,
         "the suite's encoder disagrees with the FMU's serializer"

@@ -7,8 +7,8 @@
 
 mod toy;
 
-use fmi2_conformance::{self as conformance, Session, Subject};
 use fmi2::{State, Status};
+use fmi2_conformance::{self as conformance, Session, Subject};
 use toy::vr;
 
 fmi2::export_fmu!(toy::Toy);
@@ -295,7 +295,12 @@ fn fmu_state_blob_is_json_behind_the_header() {
     let mut tampered = payload.clone();
     tampered["model"]["a"] = serde_json::json!(-1.0);
     let text = serde_json::to_vec(&tampered).unwrap();
-    let bad = fmu_runtime::fmu_state::encode(fmu_runtime::fmu_state::FMI2, fmu_runtime::fmu_state::FORMAT_VERSION, &subject.guid, &text);
+    let bad = fmu_runtime::fmu_state::encode(
+        fmu_runtime::fmu_state::FMI2,
+        fmu_runtime::fmu_state::FORMAT_VERSION,
+        &subject.guid,
+        &text,
+    );
     let mut slot = std::ptr::null_mut();
     assert_eq!(session.deserialize(&bad, &mut slot), Status::Error);
     assert!(session

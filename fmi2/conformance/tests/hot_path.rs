@@ -11,8 +11,8 @@ mod toy;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use fmi2_conformance::Session;
 use fmi2::{State, Status};
+use fmi2_conformance::Session;
 use toy::vr;
 
 fmi2::export_fmu!(toy::Toy);

@@ -630,9 +630,7 @@ mod tests {
         let so = dir.join("libfmu_toy.so");
         fs::write(&so, b"\x7fELF nothing here").map_err(|e| e.to_string())?;
         let out = dir.join("fmu_toy.fmu");
-        let error = package(toy_table(), &so, &out)
-            .err()
-            .unwrap_or_default();
+        let error = package(toy_table(), &so, &out).err().unwrap_or_default();
         assert!(error.contains("does not export fmi2Instantiate"), "{error}");
         let missing = package(toy_table(), &dir.join("nope.so"), &out)
             .err()

@@ -15,9 +15,9 @@
 //! with the subjects alive), so that their one-time statics (variable tables, the panic hook)
 //! are still reachable at exit instead of being reported as lost with an unloaded library.
 
+use fmi2::{State, Status};
 use fmi2_conformance::{Provoker, Session, Subject};
 use model_description::BaseType;
-use fmi2::{State, Status};
 use system_tests::packaged::{subject, MODEL_IDENTIFIERS};
 
 fn main() {
