@@ -1,6 +1,6 @@
 //! Logging through the FMI logger callback, and only through it (never stdout/stderr).
 //!
-//! Categories are those of `model_description::LOG_CATEGORIES`. A message is sent when its
+//! Categories are the shared ones of `fmu_runtime::log`. A message is sent when its
 //! category is enabled, except that every refusal and failure (`fmi2Error`, `fmi2Fatal`) is
 //! sent whatever the categories say. Messages are formatted in Rust only when they will be sent,
 //! so a disabled category costs no allocation.
@@ -14,7 +14,8 @@ use std::ffi::{c_char, CStr, CString};
 use std::fmt;
 
 use fmi_sys::fmi2 as sys;
-use model_description::LOG_CATEGORIES;
+pub use fmu_runtime::log::Category;
+use fmu_runtime::log::Enabled;
 
 use crate::status::Status;
 
@@ -28,19 +29,6 @@ pub type LoggerFn = unsafe extern "C" fn(
     ...
 );
 
-/// A log category of the two FMUs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Category {
-    /// Calls that return fmi2Error or fmi2Fatal: always sent.
-    StatusError,
-    /// Calls that return fmi2Warning (or fmi2Discard).
-    StatusWarning,
-    /// Lifecycle: instantiation, initialization, reset, termination, FMU states.
-    Events,
-    /// Every call.
-    All,
-}
-
 const C_NAMES: [&CStr; 4] = [
     c"logStatusError",
     c"logStatusWarning",
@@ -48,29 +36,9 @@ const C_NAMES: [&CStr; 4] = [
     c"logAll",
 ];
 
-impl Category {
-    pub const ALL: [Category; 4] = [
-        Category::StatusError,
-        Category::StatusWarning,
-        Category::Events,
-        Category::All,
-    ];
-
-    /// The name in `<LogCategories>`.
-    pub fn name(self) -> &'static str {
-        LOG_CATEGORIES[self as usize].name
-    }
-
-    fn c_name(self) -> &'static CStr {
-        C_NAMES[self as usize]
-    }
-
-    /// The category named `name`, if this FMU has one.
-    pub fn from_name(name: &[u8]) -> Option<Category> {
-        Category::ALL
-            .into_iter()
-            .find(|category| category.name().as_bytes() == name)
-    }
+/// The category's name as a C string.
+fn c_name(category: Category) -> &'static CStr {
+    C_NAMES[category as usize]
 }
 
 /// Doubles every `%` (the message becomes a printf format that prints itself) and replaces NUL
@@ -94,7 +62,7 @@ pub struct Logger {
     callback: LoggerFn,
     environment: sys::fmi2ComponentEnvironment,
     instance_name: CString,
-    enabled: [bool; 4],
+    enabled: Enabled,
 }
 
 impl Logger {
@@ -109,7 +77,7 @@ impl Logger {
             callback,
             environment,
             instance_name: instance_name.to_owned(),
-            enabled: [logging_on; 4],
+            enabled: Enabled::all(logging_on),
         }
     }
 
@@ -119,17 +87,12 @@ impl Logger {
     }
 
     pub fn enabled(&self, category: Category) -> bool {
-        self.enabled[category as usize]
+        self.enabled.is_on(category)
     }
 
-    /// Switches one category.
-    pub fn set(&mut self, category: Category, on: bool) {
-        self.enabled[category as usize] = on;
-    }
-
-    /// Switches every category.
-    pub fn set_all(&mut self, on: bool) {
-        self.enabled = [on; 4];
+    /// fmi2SetDebugLogging: `chosen` is `None` for every category.
+    pub fn set(&mut self, on: bool, chosen: Option<[bool; 4]>) {
+        self.enabled.set(on, chosen);
     }
 
     /// Sends `message` if its category is on, or unconditionally for fmi2Error and fmi2Fatal.
@@ -156,7 +119,7 @@ impl Logger {
                 self.environment,
                 self.instance_name.as_ptr(),
                 status.to_c(),
-                category.c_name().as_ptr(),
+                c_name(category).as_ptr(),
                 message.as_ptr(),
             );
         }
@@ -191,7 +154,7 @@ mod tests {
     #[test]
     fn category_names_are_the_model_description_ones() {
         for category in Category::ALL {
-            assert_eq!(category.c_name().to_str().ok(), Some(category.name()));
+            assert_eq!(c_name(category).to_str().ok(), Some(category.name()));
             assert_eq!(
                 Category::from_name(category.name().as_bytes()),
                 Some(category)

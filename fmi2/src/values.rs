@@ -1,30 +1,9 @@
-//! The three FMI 2.0 base types of these FMUs as the runtime reads and writes them: one
-//! implementation of [`BaseKind`] each, so that fmi2Get*/fmi2Set* are one generic function.
-
-use std::fmt::Display;
+//! The three FMI 2.0 base types as the runtime reads and writes them: one implementation of
+//! the shared [`ValueKind`] each, so that fmi2Get*/fmi2Set* are one generic function.
 
 use fmi_sys::fmi2 as sys;
+use fmu_runtime::ValueKind;
 use model_description::{BaseType, Value, Variable};
-
-/// How the values of one base type cross the C boundary.
-pub(crate) trait BaseKind {
-    /// The C type of a value.
-    type C: Copy + Display;
-    const BASE: BaseType;
-
-    /// Element `element` of a variable of this base type.
-    fn read<M>(value: &Value<M>, model: &M, element: usize) -> Option<Self::C>;
-
-    /// The rule `value` breaks, in words, for element `element` (named `name`).
-    fn check<M>(
-        variable: &Variable<M>,
-        element: usize,
-        name: &str,
-        value: Self::C,
-    ) -> Result<(), String>;
-
-    fn write<M>(value: &Value<M>, model: &mut M, element: usize, c: Self::C);
-}
 
 /// `fmi2Real`: NaN, infinities and rule violations are refused.
 pub(crate) struct Real;
@@ -34,7 +13,7 @@ pub(crate) struct Integer;
 /// always a wrong array or an uninitialized value).
 pub(crate) struct Boolean;
 
-impl BaseKind for Real {
+impl ValueKind for Real {
     type C = f64;
     const BASE: BaseType = BaseType::Real;
 
@@ -68,7 +47,7 @@ impl BaseKind for Real {
     }
 }
 
-impl BaseKind for Integer {
+impl ValueKind for Integer {
     type C = i32;
     const BASE: BaseType = BaseType::Integer;
 
@@ -111,7 +90,7 @@ impl BaseKind for Integer {
     }
 }
 
-impl BaseKind for Boolean {
+impl ValueKind for Boolean {
     type C = sys::fmi2Boolean;
     const BASE: BaseType = BaseType::Boolean;
 

@@ -34,7 +34,8 @@ use crate::instance::{refused, Instance, Outcome};
 use crate::logger::{log_without_instance, Category, Logger};
 use crate::state::Function;
 use crate::status::Status;
-use crate::values::{BaseKind, Boolean, Integer, Real};
+use crate::values::{Boolean, Integer, Real};
+use fmu_runtime::ValueKind;
 
 // ---- helpers -------------------------------------------------------------------------------
 
@@ -132,14 +133,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
                 let name = unsafe { CStr::from_ptr(name) }.to_bytes();
                 match Category::from_name(name) {
                     Some(category) => chosen[category as usize] = true,
-                    None => {
-                        let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
-                        return refused(format!(
-                            "unknown log category \"{}\"; the categories of this FMU are {}",
-                            String::from_utf8_lossy(name),
-                            known.join(", ")
-                        ));
-                    }
+                    None => return refused(Category::unknown(name)),
                 }
             }
             Some(chosen)
@@ -348,7 +342,7 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// The FMI 2.0 contract: `vr` and `value` hold `nvr` elements (NULL allowed when `nvr` is 0).
-pub(crate) unsafe fn get_values<M: FmuModel, K: BaseKind>(
+pub(crate) unsafe fn get_values<M: FmuModel, K: ValueKind>(
     c: fmi2Component,
     function: Function,
     vr: *const fmi2ValueReference,
@@ -372,7 +366,7 @@ pub(crate) unsafe fn get_values<M: FmuModel, K: BaseKind>(
 ///
 /// # Safety
 /// As [`get_values`].
-pub(crate) unsafe fn set_values<M: FmuModel, K: BaseKind>(
+pub(crate) unsafe fn set_values<M: FmuModel, K: ValueKind>(
     c: fmi2Component,
     function: Function,
     vr: *const fmi2ValueReference,
