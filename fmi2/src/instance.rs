@@ -65,6 +65,30 @@ pub(crate) struct Instance<M: FmuModel> {
     fmu_states: FmuStates<M, State>,
 }
 
+impl<M: FmuModel> fmu_runtime::entry::Entry for Instance<M> {
+    type Function = Function;
+    type Status = Status;
+    const NO_INSTANCE: Status = Status::Error;
+    const FATAL: Status = Status::Fatal;
+
+    fn expected_tag() -> usize {
+        Self::tag()
+    }
+
+    unsafe fn tag_at(this: *const Self) -> usize {
+        // SAFETY: forwarded from the caller.
+        unsafe { Self::read_tag(this) }
+    }
+
+    fn enter(&mut self, function: Function, body: impl FnOnce(&mut Self) -> Outcome) -> Status {
+        Instance::enter(self, function, body)
+    }
+
+    fn poison(&mut self, function: Function, panic_message: &str) {
+        Instance::poison(self, function, panic_message);
+    }
+}
+
 impl<M: FmuModel> Instance<M> {
     /// Identifies a live instance of model `M` in this process: the address of its table (each
     /// model has its own) mixed with a constant.

@@ -6,10 +6,12 @@
 
 pub mod c_args;
 pub mod engine;
+pub mod entry;
 pub mod fault;
 pub mod fmu_state;
 pub mod fmu_states;
 pub mod guard;
+pub mod identity;
 pub mod log;
 pub mod registry;
 pub mod time_rule;

@@ -25,6 +25,7 @@ pub use fmi_sys::fmi2::{
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };
 use fmu_runtime::c_args::{input, out_param, output};
+use fmu_runtime::entry;
 use fmu_runtime::guard::{guarded, install_hook};
 use fmu_runtime::registry;
 use model_description::FmuModel;
@@ -39,50 +40,18 @@ use fmu_runtime::ValueKind;
 
 // ---- helpers -------------------------------------------------------------------------------
 
-/// The instance behind a handle, if it is a live instance of model `M` of this library.
+/// Runs `body` on the instance behind `c`: registry and model check, `catch_unwind`, state
+/// check (`fmu_runtime::entry::call`).
 ///
 /// # Safety
-/// None beyond the FMI contract: a handle that the registry does not know is never read.
-unsafe fn instance_ptr<M: FmuModel>(c: fmi2Component) -> Option<*mut Instance<M>> {
-    let instance = registry::lookup(c as usize)? as *mut Instance<M>;
-    // SAFETY: the registry holds only addresses of live instances (boxed in `instantiate`,
-    // unregistered before they are freed); their first field is the tag, whatever the model.
-    let tag = unsafe { Instance::read_tag(instance) };
-    (tag == Instance::<M>::tag()).then_some(instance)
-}
-
-/// Runs `body` on the instance behind `c`: NULL check, `catch_unwind`, state check.
-///
-/// # Safety
-/// `c` is NULL or a live handle of this library, not used by another thread during the call.
+/// `c` is not used by another thread during the call (FMI 2.0).
 pub(crate) unsafe fn guard<M: FmuModel>(
     c: fmi2Component,
     function: Function,
     body: impl FnOnce(&mut Instance<M>) -> Outcome,
 ) -> fmi2Status {
     // SAFETY: forwarded from the caller.
-    let Some(instance) = (unsafe { instance_ptr::<M>(c) }) else {
-        // Nothing to log through: there is no instance.
-        return Status::Error.to_c();
-    };
-    let result = guarded(|| {
-        // SAFETY: `instance` is live and this call has exclusive use of it (FMI 2.0: the
-        // functions of one instance are not called concurrently).
-        let instance = unsafe { &mut *instance };
-        instance.enter(function, body)
-    });
-    match result {
-        Ok(status) => status.to_c(),
-        Err(message) => {
-            // Logging must not unwind either; if it does, the instance stays Fatal unlogged.
-            let _ = guarded(|| {
-                // SAFETY: as above; the borrow of the panicked closure has ended.
-                let instance = unsafe { &mut *instance };
-                instance.poison(function, &message);
-            });
-            Status::Fatal.to_c()
-        }
-    }
+    unsafe { entry::call::<Instance<M>>(c as usize, function, body) }.to_c()
 }
 
 /// Refuses any String value reference: these FMUs have no String variable.
@@ -220,18 +189,13 @@ pub unsafe fn instantiate<M: FmuModel>(
                 ),
             );
         }
-        let address = Box::into_raw(Box::new(instance));
-        match registry::register(address as usize) {
+        match entry::register(instance) {
             Some(handle) => handle as fmi2Component,
-            None => {
-                // SAFETY: `address` came from `Box::into_raw` just above and was not handed out.
-                drop(unsafe { Box::from_raw(address) });
-                refuse(&format!(
-                    "{} instances of this FMU are alive in this process already: free some \
-                     with fmi2FreeInstance first",
-                    registry::CAPACITY
-                ))
-            }
+            None => refuse(&format!(
+                "{} instances of this FMU are alive in this process already: free some with \
+                 fmi2FreeInstance first",
+                registry::CAPACITY
+            )),
         }
     });
     match result {
@@ -252,32 +216,22 @@ pub unsafe fn instantiate<M: FmuModel>(
 /// # Safety
 /// `c` is NULL or a live handle of this library; it is not used afterwards.
 pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
-    // SAFETY: forwarded from the caller.
-    let Some(instance) = (unsafe { instance_ptr::<M>(c) }) else {
-        return;
-    };
-    let _ = guarded(|| {
-        // SAFETY: live, exclusive (FMI contract).
-        let state = unsafe { &*instance }.state();
+    let may_free = |instance: &Instance<M>| {
+        let state = instance.state();
         if !Function::FreeInstance.allowed_in(state) {
-            // SAFETY: as above.
-            let logger = unsafe { &*instance }.logger();
-            logger.error(&crate::instance::illegal_call_message(
-                Function::FreeInstance,
-                state,
-            ));
-            return;
+            instance
+                .logger()
+                .error(&crate::instance::illegal_call_message(
+                    Function::FreeInstance,
+                    state,
+                ));
+            return false;
         }
-        // SAFETY: as above.
-        unsafe { &*instance }.retire();
-        // Unregistered before it is freed, and only once: a second fmi2FreeInstance with the
-        // same handle finds nothing and touches nothing.
-        if registry::unregister(c as usize).is_some() {
-            // SAFETY: the address came from `Box::into_raw` in `instantiate`, and the registry
-            // hands it out to one unregister only.
-            drop(unsafe { Box::from_raw(instance) });
-        }
-    });
+        instance.retire();
+        true
+    };
+    // SAFETY: forwarded from the caller.
+    unsafe { entry::free::<Instance<M>>(c as usize, may_free) }
 }
 
 /// fmi2SetupExperiment (`tolerance` is not used: the models have their own tolerances).
