@@ -13,8 +13,8 @@ use std::ffi::c_void;
 use fmu_runtime::engine::{Core as EngineCore, Mode, ValueKind};
 use fmu_runtime::fmu_state;
 use fmu_runtime::log::Category;
-pub(crate) use fmu_runtime::{refused, Fault};
 use fmu_runtime::FmuStates;
+pub(crate) use fmu_runtime::{refused, Fault};
 use model_description::fmi3::Fmi3Reference;
 use model_description::{FmuModel, Phase, Variable};
 
@@ -82,6 +82,30 @@ pub(crate) struct Instance<M: FmuModel> {
     fmu_states: FmuStates<M, State>,
 }
 
+impl<M: FmuModel> fmu_runtime::entry::Entry for Instance<M> {
+    type Function = Function;
+    type Status = Status;
+    const NO_INSTANCE: Status = Status::Error;
+    const FATAL: Status = Status::Fatal;
+
+    fn expected_tag() -> usize {
+        Self::tag()
+    }
+
+    unsafe fn tag_at(this: *const Self) -> usize {
+        // SAFETY: forwarded from the caller.
+        unsafe { Self::read_tag(this) }
+    }
+
+    fn enter(&mut self, function: Function, body: impl FnOnce(&mut Self) -> Outcome) -> Status {
+        Instance::enter(self, function, body)
+    }
+
+    fn poison(&mut self, function: Function, panic_message: &str) {
+        Instance::poison(self, function, panic_message);
+    }
+}
+
 impl<M: FmuModel> Instance<M> {
     /// Identifies a live instance of model `M` in this process: the address of its table (each
     /// model has its own) mixed with a constant.
@@ -112,10 +136,6 @@ impl<M: FmuModel> Instance<M> {
 
     pub(crate) fn logger(&self) -> &Logger {
         &self.logger
-    }
-
-    pub(crate) fn state(&self) -> State {
-        self.core.state
     }
 
     /// Logs the end of the instance, just before it is freed.
@@ -209,9 +229,9 @@ impl<M: FmuModel> Instance<M> {
         self.core.state = State::InitializationMode;
         self.core.dirty = true;
         self.event(|| match stop_time {
-            Some(stop) => format!(
-                "fmi3EnterInitializationMode: startTime = {start_time}, stopTime = {stop}"
-            ),
+            Some(stop) => {
+                format!("fmi3EnterInitializationMode: startTime = {start_time}, stopTime = {stop}")
+            }
             None => {
                 format!("fmi3EnterInitializationMode: startTime = {start_time}, no stop time")
             }
@@ -306,9 +326,7 @@ impl<M: FmuModel> Instance<M> {
             Some(Fmi3Reference::Time) => refused(format!(
                 "value reference {vr} is not {a} {type_name} variable of {id} (time is a Float64)"
             )),
-            None => refused(format!(
-                "value reference {vr} is not a variable of {id}"
-            )),
+            None => refused(format!("value reference {vr} is not a variable of {id}")),
         }
     }
 

@@ -14,8 +14,12 @@ use fmu_runtime::log::Enabled;
 use crate::status::Status;
 
 /// The callback, without its `Option`.
-pub type LogMessageFn =
-    unsafe extern "C" fn(sys::fmi3InstanceEnvironment, sys::fmi3Status, sys::fmi3String, sys::fmi3String);
+pub type LogMessageFn = unsafe extern "C" fn(
+    sys::fmi3InstanceEnvironment,
+    sys::fmi3Status,
+    sys::fmi3String,
+    sys::fmi3String,
+);
 
 const C_NAMES: [&CStr; 4] = [
     c"logStatusError",
@@ -136,7 +140,10 @@ mod tests {
 
     #[test]
     fn escaping_doubles_hash_keeps_percent_and_removes_nul() {
-        assert_eq!(escape_message("vr #3# at 100%").as_bytes(), b"vr ##3## at 100%");
+        assert_eq!(
+            escape_message("vr #3# at 100%").as_bytes(),
+            b"vr ##3## at 100%"
+        );
         assert_eq!(escape_message("a\0b").as_bytes(), b"a\\0b");
     }
 }

@@ -25,7 +25,12 @@ impl ValueKind for Float64 {
         }
     }
 
-    fn check<M>(variable: &Variable<M>, element: usize, name: &str, value: f64) -> Result<(), String> {
+    fn check<M>(
+        variable: &Variable<M>,
+        element: usize,
+        name: &str,
+        value: f64,
+    ) -> Result<(), String> {
         match &variable.value {
             Value::Real { rule, .. } => rule.of(element).violation(name, value).map_or(Ok(()), Err),
             _ => Ok(()),
@@ -59,9 +64,13 @@ impl ValueKind for Int64 {
             Value::Integer { min, max, .. } if !(*min..=*max).contains(&value) => {
                 Err(format!("must be in {min}..={max}"))
             }
-            Value::Enumeration { declared_type, .. } if declared_type.item(value).is_none() => Err(
-                format!("must be one of {} ({})", declared_type.items_text(), declared_type.name),
-            ),
+            Value::Enumeration { declared_type, .. } if declared_type.item(value).is_none() => {
+                Err(format!(
+                    "must be one of {} ({})",
+                    declared_type.items_text(),
+                    declared_type.name
+                ))
+            }
             _ => Ok(()),
         }
     }
