@@ -470,13 +470,15 @@ pub fn causality_name(causality: Causality) -> &'static str {
     causality.name()
 }
 
-/// A parsed element: its name, its attributes in document order, its children, and the
-/// comments directly inside it (with the number of child elements before each).
+/// A parsed element: its name, its attributes in document order, its children, its own text
+/// (unescaped, indentation included), and the comments directly inside it (with the number of
+/// child elements before each).
 #[derive(Debug, Clone)]
 pub struct Element {
     pub name: String,
     pub attributes: Vec<(String, String)>,
     pub children: Vec<Element>,
+    pub text: String,
     pub comments: Vec<(usize, String)>,
 }
 
@@ -486,8 +488,18 @@ impl Element {
             name: name.to_owned(),
             attributes: Vec::new(),
             children: Vec::new(),
+            text: String::new(),
             comments: Vec::new(),
         }
+    }
+
+    /// The text of this element and its descendants, without the indentation around it.
+    pub fn all_text(&self) -> String {
+        let mut text = self.text.trim().to_owned();
+        for child in &self.children {
+            text.push_str(&child.all_text());
+        }
+        text
     }
 
     pub fn attribute(&self, name: &str) -> Option<&str> {
@@ -591,11 +603,27 @@ pub fn parse(xml: &str) -> Element {
                 }
             }
             Event::Text(text) => {
-                // Only the indentation is text outside the elements' content (the writers
-                // write no text content in the descriptions).
-                let text: &str = &text;
+                let text = text.xml_content(quick_xml::XmlVersion::Implicit1_0);
                 if stack.len() == 1 {
                     assert!(text.trim().is_empty(), "text outside the root: {text:?}");
+                } else if let Some(element) = stack.last_mut() {
+                    element.text.push_str(&text);
+                }
+            }
+            Event::GeneralRef(reference) => {
+                let character = match reference.resolve_char_ref() {
+                    Ok(Some(character)) => character,
+                    _ => match &*reference {
+                        "amp" => '&',
+                        "lt" => '<',
+                        "gt" => '>',
+                        "quot" => '"',
+                        "apos" => '\'',
+                        other => panic!("unexpected entity &{other};"),
+                    },
+                };
+                if let Some(element) = stack.last_mut() {
+                    element.text.push(character);
                 }
             }
             Event::Eof => break,
@@ -606,60 +634,6 @@ pub fn parse(xml: &str) -> Element {
     let mut document = stack.remove(0);
     assert_eq!(document.children.len(), 1, "one root element");
     document.children.remove(0)
-}
-
-/// The text content of every element named `name`, in document order (for the HTML page).
-pub fn texts_of(xml: &str, name: &str) -> Vec<String> {
-    let mut reader = Reader::from_str(xml);
-    let mut texts = Vec::new();
-    let mut inside: Option<String> = None;
-    let mut depth = 0usize;
-    loop {
-        let event = reader
-            .read_event()
-            .unwrap_or_else(|e| panic!("malformed XML at {}: {e}", reader.buffer_position()));
-        match event {
-            Event::Start(start) => {
-                if start.name().as_ref() == name && inside.is_none() {
-                    inside = Some(String::new());
-                    depth = 0;
-                } else if inside.is_some() {
-                    depth += 1;
-                }
-            }
-            Event::Empty(start) if start.name().as_ref() == name => {
-                texts.push(String::new());
-            }
-            Event::End(_) if inside.is_some() => {
-                if depth == 0 {
-                    texts.extend(inside.take());
-                } else {
-                    depth -= 1;
-                }
-            }
-            Event::Text(text) => {
-                if let Some(content) = inside.as_mut() {
-                    content.push_str(&text.xml_content(quick_xml::XmlVersion::Implicit1_0));
-                }
-            }
-            Event::GeneralRef(reference) => {
-                if let Some(content) = inside.as_mut() {
-                    let character = match &*reference {
-                        "amp" => "&",
-                        "lt" => "<",
-                        "gt" => ">",
-                        "quot" => "\"",
-                        "apos" => "'",
-                        other => panic!("unexpected entity &{other};"),
-                    };
-                    content.push_str(character);
-                }
-            }
-            Event::Eof => break,
-            _ => {}
-        }
-    }
-    texts
 }
 
 /// A Real attribute parsed back, bit for bit.
@@ -733,4 +707,14 @@ pub fn split_element_name(name: &str) -> (&str, usize) {
             (base, index - 1)
         }
     }
+}
+
+/// The toy with a start value of an FMI 3.0-only variable changed.
+pub static TOY_OTHER_FMI3_ONLY_START: VariableTable<Toy> =
+    VariableTable::new(TOY_INFO, other_fmi3_only_start, &TOY_VARIABLES);
+
+fn other_fmi3_only_start() -> Toy {
+    let mut toy = toy_default();
+    toy.weights0[5] = 7.5;
+    toy
 }
