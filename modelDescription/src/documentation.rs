@@ -8,6 +8,7 @@ use quick_xml::Writer;
 
 use crate::guid::{guid, instantiation_token};
 use crate::table::VariableTable;
+use crate::units::SECOND;
 use crate::variable::{Standard, Value, Variable};
 use crate::xml::{format_real, in_memory, start_text, GENERATION_TOOL};
 use crate::{fmi3, INDENT};
@@ -89,10 +90,8 @@ fn rows<M>(table: &VariableTable<M>, standard: Standard) -> Vec<Row> {
                 }
             })
             .collect(),
-        Standard::Fmi3 => variables
-            .iter()
-            .enumerate()
-            .map(|(position, variable)| {
+        Standard::Fmi3 => std::iter::once(time_row())
+            .chain(variables.iter().enumerate().map(|(position, variable)| {
                 let dimensions = variable.shape.dimensions();
                 let shape = if dimensions.is_empty() {
                     String::new()
@@ -110,22 +109,40 @@ fn rows<M>(table: &VariableTable<M>, standard: Standard) -> Vec<Row> {
                     causality: variable.causality.name(),
                     variability: variable.variability.name(),
                     unit: match &variable.value {
-                        Value::Real { units, .. } => fmi3::unit_of(variable)
-                            .map(|unit| unit.name.to_owned())
-                            .unwrap_or_else(|| {
-                                (0..variable.elements())
-                                    .map(|element| units.of(element).name)
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            }),
+                        Value::Real { units, .. } => match fmi3::unit_of(variable) {
+                            Some(unit) => unit.name.to_owned(),
+                            // Units that differ per element are listed, as the description
+                            // names them; a "1" that is only a convention is no unit here,
+                            // as in the description.
+                            None if units.common().is_none() => (0..variable.elements())
+                                .map(|element| units.of(element).name)
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                            None => String::new(),
+                        },
                         _ => String::new(),
                     },
                     start: starts.join(" "),
                     accepted: accepted(variable, None),
                     description: variable.description.to_owned(),
                 }
-            })
+            }))
             .collect(),
+    }
+}
+
+/// The independent variable of FMI 3.0, first in its description.
+fn time_row() -> Row {
+    Row {
+        name: "time".to_owned(),
+        value_reference: fmi3::TIME_VALUE_REFERENCE.to_string(),
+        type_name: "Float64",
+        causality: "independent",
+        variability: "continuous",
+        unit: SECOND.name.to_owned(),
+        start: String::new(),
+        accepted: String::new(),
+        description: fmi3::TIME_DESCRIPTION.to_owned(),
     }
 }
 

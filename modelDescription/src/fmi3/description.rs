@@ -17,6 +17,9 @@ use crate::variable::{Causality, Dependencies, EnumerationType, Shape, Value, Va
 use crate::xml::{format_real, in_memory, start_text, write_unit_definitions, GENERATION_TOOL};
 use crate::INDENT;
 
+/// The description of the independent variable `time`.
+pub const TIME_DESCRIPTION: &str = "simulation time";
+
 /// `modelDescription.xml` of the table's FMU for FMI 3.0, with its instantiation token.
 pub fn model_description_xml<M>(table: &VariableTable<M>) -> String {
     let token = instantiation_token(table);
@@ -184,7 +187,7 @@ fn write_model_variables<M>(
                 .create_element("Float64")
                 .with_attribute(("name", "time"))
                 .with_attribute(("valueReference", "0"))
-                .with_attribute(("description", "simulation time"))
+                .with_attribute(("description", TIME_DESCRIPTION))
                 .with_attribute(("causality", "independent"))
                 .with_attribute(("variability", "continuous"))
                 .with_attribute(("unit", SECOND.name))

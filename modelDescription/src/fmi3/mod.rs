@@ -4,5 +4,5 @@
 mod description;
 mod view;
 
-pub use description::{model_description_xml, unit_of, write_description};
+pub use description::{model_description_xml, unit_of, write_description, TIME_DESCRIPTION};
 pub use view::{Fmi3Reference, Fmi3View, TIME_VALUE_REFERENCE};
