@@ -1,7 +1,7 @@
 //! What is wrong with a table, in words: the packager refuses a table with problems, and the
 //! writers may assume a table without any.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use crate::table::VariableTable;
 use crate::units::Unit;
@@ -252,17 +252,44 @@ fn dependency_problems<M>(
 }
 
 fn terminal_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
-    for terminal in table.info.terminals {
-        if terminal.members.is_empty() {
-            problems.push(format!("terminal \"{}\" has no member", terminal.name));
+    let mut names: BTreeMap<&str, usize> = BTreeMap::new();
+    for (position, terminal) in table.info.terminals.iter().enumerate() {
+        let name = terminal.name;
+        if let Some(first) = names.insert(name, position) {
+            problems.push(format!(
+                "terminal name \"{name}\" is used twice (terminals {} and {})",
+                first + 1,
+                position + 1
+            ));
         }
+        if terminal.members.is_empty() {
+            problems.push(format!("terminal \"{name}\" has no member"));
+        }
+        // A plug matches the members of both sides by memberName (the variable's name here).
+        let mut members = BTreeSet::new();
         for member in terminal.members {
-            if table.find(member).is_none() {
+            if !members.insert(*member) {
                 problems.push(format!(
-                    "terminal \"{}\": member \"{member}\" is not a variable",
-                    terminal.name
+                    "terminal \"{name}\": member \"{member}\" is listed twice"
                 ));
             }
+            if table.find(member).is_some() {
+                continue;
+            }
+            // Terminals are FMI 3.0's: a member is an FMI 3.0 variable, never the FMI 2.0
+            // name of one of its elements.
+            let fmi2_element = table
+                .fmi2()
+                .find(member)
+                .map(|(_, scalar)| table.variables()[scalar.variable].name);
+            problems.push(match fmi2_element {
+                Some(variable) => format!(
+                    "terminal \"{name}\": member \"{member}\" is an FMI 2.0 name; terminals \
+                     exist in FMI 3.0 only, where it is an element of \"{variable}\": name \
+                     \"{variable}\" instead"
+                ),
+                None => format!("terminal \"{name}\": member \"{member}\" is not a variable"),
+            });
         }
     }
 }
