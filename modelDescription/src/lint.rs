@@ -5,7 +5,10 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::table::VariableTable;
 use crate::units::Unit;
-use crate::variable::{Causality, Dependencies, Shape, Standards, Value, Variability, Variable};
+use crate::variable::{
+    Causality, Dependencies, EnumerationType, PerElement, Shape, Standards, Value, Variability,
+    Variable,
+};
 use crate::xml::start_text;
 
 /// Every problem of the table; empty when it can be packaged.
@@ -45,6 +48,7 @@ pub fn problems<M>(table: &VariableTable<M>) -> Vec<String> {
             }
         }
     }
+    enumeration_type_problems(table, &mut problems);
     for scalar in table.fmi2().scalars() {
         if table
             .fmi2()
@@ -99,6 +103,26 @@ fn variable_problems<M>(
         && variable.variability == Variability::Continuous
     {
         problems.push(format!("\"{name}\" is not a Real and cannot be continuous"));
+    }
+    if !variable.causality.is_output() && !variable.value.has_setter() {
+        problems.push(format!(
+            "{} \"{name}\" has no setter: the description offers it to be set",
+            variable.causality.name()
+        ));
+    }
+    if let Value::Real { units, rule, .. } = &variable.value {
+        // A per-joint property is read at the element's joint, clamped to the last one: on a
+        // variable that is not per joint it would silently apply joint 3's to the rest.
+        for (what, per_joint) in [
+            ("units", matches!(units, PerElement::Joints(_))),
+            ("rules", matches!(rule, PerElement::Joints(_))),
+        ] {
+            if per_joint && variable.shape != Shape::Joints {
+                problems.push(format!(
+                    "\"{name}\" gives its {what} per joint but is not per joint: use Same"
+                ));
+            }
+        }
     }
     match variable.causality {
         Causality::Parameter => {
@@ -157,7 +181,8 @@ fn variable_problems<M>(
                 let start = (access.get)(instance, element);
                 if declared_type.item(start).is_none() {
                     problems.push(format!(
-                        "start value of \"{name}\" is {start}, not an item of {}",
+                        "start value of \"{}\" is {start}, not an item of {}",
+                        variable.element_name(element),
                         declared_type.name
                     ));
                 }
@@ -166,7 +191,8 @@ fn variable_problems<M>(
                 let start = (access.get)(instance, element);
                 if !(*min..=*max).contains(&start) {
                     problems.push(format!(
-                        "start value of \"{name}\" is {start}, outside {min}..={max}"
+                        "start value of \"{}\" is {start}, outside {min}..={max}",
+                        variable.element_name(element)
                     ));
                 }
             }
@@ -248,6 +274,23 @@ fn dependency_problems<M>(
             }
         }
         _ => {}
+    }
+}
+
+/// FMI 3.0 declares each enumeration type once, by name: two different types must not share one.
+fn enumeration_type_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
+    let mut types: BTreeMap<&str, &EnumerationType> = BTreeMap::new();
+    for variable in table.variables() {
+        if let Value::Enumeration { declared_type, .. } = &variable.value {
+            let known = *types.entry(declared_type.name).or_insert(declared_type);
+            if !std::ptr::eq(known, *declared_type) && known != *declared_type {
+                problems.push(format!(
+                    "two enumeration types are named \"{}\" (\"{}\" uses the second): \
+                     rename one",
+                    declared_type.name, variable.name
+                ));
+            }
+        }
     }
 }
 

@@ -5,16 +5,18 @@ mod common;
 
 use common::{
     toy_default, Toy, COMMAND, ENABLED, ESTIMATE, GAIN, HEALTHY, LIMIT, MEASURED, METHOD, MODE,
-    NORM, OFFSET0, POSITION, TICKS, TINY, TOY, TOY_INFO, TOY_OTHER_DESCRIPTION,
+    NORM, OFFSET0, POSITION, TICKS, TINY, TOY, TOY_INFO, TOY_METHOD, TOY_OTHER_DESCRIPTION,
     TOY_OTHER_FMI3_ONLY_START, TOY_OTHER_START, TOY_VARIABLES, TOY_WITH_EVENT_MODE, VELOCITY,
     WEIGHTS, WEIGHTS0,
 };
 use model_description::lint::{is_c_identifier, problems};
-use model_description::units::{BaseUnit, Unit, ONE};
+use model_description::units::{BaseUnit, Unit, JOINT_POSITION, ONE};
 use model_description::{
     field, Access, Causality, DefaultExperiment, Dependencies, Dependency, EnumerationType,
-    ModelInfo, OutputDependencies, PerElement::Same, Rule::Finite, Shape, Standards, Value,
-    Variability, Variable, VariableTable,
+    ModelInfo, OutputDependencies,
+    PerElement::{Joints, Same},
+    Rule::Finite,
+    Shape, Standards, Value, Variability, Variable, VariableTable,
 };
 
 /// Asserts that `found` holds exactly one problem containing each of `expected`, and nothing
@@ -336,4 +338,92 @@ fn c_identifiers() {
     for bad in ["", "1a", "fmu-plant", "q[1]", "a b", "é"] {
         assert!(!is_c_identifier(bad), "{bad}");
     }
+}
+
+/// The name of the toy's enumeration type, with other items.
+static IMPOSTOR: EnumerationType = EnumerationType {
+    name: "ToyMethod",
+    description: "another type of the same name",
+    items: &[("only", 0, "the one item")],
+};
+
+/// Problems a table can have in the shape of what it declares: a per-joint property of a
+/// variable that is not per joint (it would be read at the clamped joint 3 for every element
+/// past it), a parameter or input that cannot be set although the description says it can,
+/// an enumeration element outside its items (named by element), and two enumeration types of
+/// the same name (FMI 3.0's TypeDefinitions would declare the name twice).
+static BAD_SHAPE_VARIABLES: [Variable<Toy>; 22] = [
+    COMMAND,
+    MEASURED,
+    GAIN,
+    TINY,
+    WEIGHTS0,
+    LIMIT,
+    OFFSET0,
+    ESTIMATE,
+    ENABLED,
+    MODE,
+    METHOD,
+    POSITION,
+    VELOCITY,
+    NORM,
+    WEIGHTS,
+    TICKS,
+    HEALTHY,
+    Variable {
+        name: "scalar_per_joint",
+        value: Value::real(JOINT_POSITION, Same(Finite), field!(gain)),
+        ..PLAIN
+    },
+    Variable {
+        name: "matrix_per_joint",
+        value: Value::real(
+            Same(ONE),
+            Joints([Finite, Finite, Finite]),
+            field!(weights0[i]),
+        ),
+        ..WEIGHTS0
+    },
+    Variable {
+        name: "read_only",
+        value: Value::real(Same(ONE), Same(Finite), Access::read(|m, _| m.gain)),
+        ..PLAIN
+    },
+    Variable {
+        name: "modes",
+        shape: Shape::Joints,
+        value: Value::Enumeration {
+            declared_type: &TOY_METHOD,
+            access: Access {
+                get: |_, i| [0, 7, 1][i],
+                set: Some(|_, _, _| {}),
+            },
+        },
+        ..PLAIN
+    },
+    Variable {
+        name: "impostor",
+        value: Value::Enumeration {
+            declared_type: &IMPOSTOR,
+            access: field!(ticks),
+        },
+        ..PLAIN
+    },
+];
+
+static BAD_SHAPES: VariableTable<Toy> =
+    VariableTable::new(TOY_INFO, toy_default, &BAD_SHAPE_VARIABLES);
+
+#[test]
+fn per_joint_properties_setters_and_enumeration_types() {
+    assert_problems(
+        &problems(&BAD_SHAPES),
+        &[
+            "\"scalar_per_joint\" gives its units per joint but is not per joint",
+            "\"matrix_per_joint\" gives its rules per joint but is not per joint",
+            "parameter \"read_only\" has no setter",
+            "start value of \"modes[2]\" is 7, not an item of ToyMethod",
+            "two enumeration types are named \"ToyMethod\"",
+        ],
+    );
 }
