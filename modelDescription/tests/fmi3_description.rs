@@ -565,3 +565,55 @@ fn lifted_dependencies_agree_with_the_fmi2_element_dependencies() {
         }
     }
 }
+
+/// The toy's enumeration type again, at another address (a second static of the same content,
+/// as a `const` used twice may also give).
+static TOY_METHOD_AGAIN: model_description::EnumerationType = model_description::EnumerationType {
+    name: "ToyMethod",
+    description: "how the toy advances",
+    items: &[
+        ("hold", 0, "keep the value"),
+        ("ramp", 1, "move linearly"),
+        ("jump", 2, "move at once"),
+    ],
+};
+
+static TWO_METHODS_VARIABLES: [model_description::Variable<common::Toy>; 2] = [
+    common::METHOD,
+    model_description::Variable {
+        name: "method_again",
+        value: model_description::Value::Enumeration {
+            declared_type: &TOY_METHOD_AGAIN,
+            access: model_description::field!(method),
+        },
+        ..common::METHOD
+    },
+];
+
+static TWO_METHODS: VariableTable<common::Toy> = VariableTable::new(
+    model_description::ModelInfo {
+        terminals: &[],
+        ..common::TOY_INFO
+    },
+    toy_default,
+    &TWO_METHODS_VARIABLES,
+);
+
+#[test]
+fn an_enumeration_type_is_declared_once_by_name() {
+    // The lint accepts the same type given twice; the description must then declare it once
+    // (FMI 3.0 type names are unique), and both variables name it.
+    assert_eq!(
+        model_description::lint::problems(&TWO_METHODS),
+        Vec::<String>::new()
+    );
+    let (_, root) = description_of(&TWO_METHODS);
+    let types = root.child("TypeDefinitions");
+    assert_eq!(types.child_names(), ["EnumerationType"]);
+    for name in ["method", "method_again"] {
+        assert_eq!(
+            variable(&root, name).attribute("declaredType"),
+            Some("ToyMethod")
+        );
+    }
+}

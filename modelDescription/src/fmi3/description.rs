@@ -126,15 +126,14 @@ pub fn write_description<M>(table: &VariableTable<M>, token: Option<&str>) -> io
     Ok(bytes)
 }
 
-/// Every enumeration type the table's variables declare, once, in table order.
+/// Every enumeration type the table's variables declare, once by name (the name is what
+/// `declaredType` refers to; the same type may sit at two addresses, and the lint refuses two
+/// different types of one name), in table order.
 fn enumeration_types<M>(table: &VariableTable<M>) -> Vec<&'static EnumerationType> {
     let mut types: Vec<&'static EnumerationType> = Vec::new();
     for variable in table.variables() {
         if let Value::Enumeration { declared_type, .. } = &variable.value {
-            if !types
-                .iter()
-                .any(|known| std::ptr::eq(*known, *declared_type))
-            {
+            if !types.iter().any(|known| known.name == declared_type.name) {
                 types.push(declared_type);
             }
         }
