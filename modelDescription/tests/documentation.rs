@@ -54,6 +54,9 @@ const HEADINGS: [&str; 9] = [
 #[test]
 fn head_title_and_reference_with_special_characters() {
     for standard in [Standard::Fmi2, Standard::Fmi3] {
+        let html = documentation_html(&TOY, standard);
+        // Escaped in the file (an HTML reader would otherwise see a tag).
+        assert!(html.contains("<p>Paper &amp; co, &lt;2024&gt;</p>"));
         let page = page(standard);
         assert_eq!(page.name, "html");
         assert_eq!(page.attribute("lang"), Some("en"));

@@ -1,5 +1,5 @@
 //! The FMI 3.0 description of the toy table, parsed back and compared with what the table says
-//! (fmi3ModelDescription.xsd and docs/fmi3.md): arrays with their dimensions, one value
+//! (fmi3ModelDescription.xsd and the FMI 3.0 standard): arrays with their dimensions, one value
 //! reference space with `time` at 0, units only where they hold for every element, an
 //! enumeration type, and dependencies lifted to whole arrays.
 
@@ -87,7 +87,7 @@ fn root_attributes_and_schema_element_order() {
 
 #[test]
 fn capabilities_follow_the_model_info() {
-    // docs/fmi3.md "Identity and packaging"; hasEventMode and providesDirectionalDerivatives
+    // The FMUs' FMI 3.0 capabilities; hasEventMode and providesDirectionalDerivatives
     // from ModelInfo.
     for (table, event_mode, derivatives) in [
         (&TOY, "false", "false"),
