@@ -1,11 +1,14 @@
 //! What is wrong with a table, in words: the packager refuses a table with problems, and the
 //! writers may assume a table without any.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use crate::table::VariableTable;
 use crate::units::Unit;
-use crate::variable::{Causality, Dependencies, Shape, Standards, Value, Variability, Variable};
+use crate::variable::{
+    Causality, Dependencies, EnumerationType, PerElement, Shape, Standards, Value, Variability,
+    Variable,
+};
 use crate::xml::start_text;
 
 /// Every problem of the table; empty when it can be packaged.
@@ -45,6 +48,7 @@ pub fn problems<M>(table: &VariableTable<M>) -> Vec<String> {
             }
         }
     }
+    enumeration_type_problems(table, &mut problems);
     for scalar in table.fmi2().scalars() {
         if table
             .fmi2()
@@ -99,6 +103,26 @@ fn variable_problems<M>(
         && variable.variability == Variability::Continuous
     {
         problems.push(format!("\"{name}\" is not a Real and cannot be continuous"));
+    }
+    if !variable.causality.is_output() && !variable.value.has_setter() {
+        problems.push(format!(
+            "{} \"{name}\" has no setter: the description offers it to be set",
+            variable.causality.name()
+        ));
+    }
+    if let Value::Real { units, rule, .. } = &variable.value {
+        // A per-joint property is read at the element's joint, clamped to the last one: on a
+        // variable that is not per joint it would silently apply joint 3's to the rest.
+        for (what, per_joint) in [
+            ("units", matches!(units, PerElement::Joints(_))),
+            ("rules", matches!(rule, PerElement::Joints(_))),
+        ] {
+            if per_joint && variable.shape != Shape::Joints {
+                problems.push(format!(
+                    "\"{name}\" gives its {what} per joint but is not per joint: use Same"
+                ));
+            }
+        }
     }
     match variable.causality {
         Causality::Parameter => {
@@ -157,7 +181,8 @@ fn variable_problems<M>(
                 let start = (access.get)(instance, element);
                 if declared_type.item(start).is_none() {
                     problems.push(format!(
-                        "start value of \"{name}\" is {start}, not an item of {}",
+                        "start value of \"{}\" is {start}, not an item of {}",
+                        variable.element_name(element),
                         declared_type.name
                     ));
                 }
@@ -166,7 +191,8 @@ fn variable_problems<M>(
                 let start = (access.get)(instance, element);
                 if !(*min..=*max).contains(&start) {
                     problems.push(format!(
-                        "start value of \"{name}\" is {start}, outside {min}..={max}"
+                        "start value of \"{}\" is {start}, outside {min}..={max}",
+                        variable.element_name(element)
                     ));
                 }
             }
@@ -251,18 +277,62 @@ fn dependency_problems<M>(
     }
 }
 
-fn terminal_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
-    for terminal in table.info.terminals {
-        if terminal.members.is_empty() {
-            problems.push(format!("terminal \"{}\" has no member", terminal.name));
-        }
-        for member in terminal.members {
-            if table.find(member).is_none() {
+/// FMI 3.0 declares each enumeration type once, by name: two different types must not share one.
+fn enumeration_type_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
+    let mut types: BTreeMap<&str, &EnumerationType> = BTreeMap::new();
+    for variable in table.variables() {
+        if let Value::Enumeration { declared_type, .. } = &variable.value {
+            let known = *types.entry(declared_type.name).or_insert(declared_type);
+            if !std::ptr::eq(known, *declared_type) && known != *declared_type {
                 problems.push(format!(
-                    "terminal \"{}\": member \"{member}\" is not a variable",
-                    terminal.name
+                    "two enumeration types are named \"{}\" (\"{}\" uses the second): \
+                     rename one",
+                    declared_type.name, variable.name
                 ));
             }
+        }
+    }
+}
+
+fn terminal_problems<M>(table: &VariableTable<M>, problems: &mut Vec<String>) {
+    let mut names: BTreeMap<&str, usize> = BTreeMap::new();
+    for (position, terminal) in table.info.terminals.iter().enumerate() {
+        let name = terminal.name;
+        if let Some(first) = names.insert(name, position) {
+            problems.push(format!(
+                "terminal name \"{name}\" is used twice (terminals {} and {})",
+                first + 1,
+                position + 1
+            ));
+        }
+        if terminal.members.is_empty() {
+            problems.push(format!("terminal \"{name}\" has no member"));
+        }
+        // A plug matches the members of both sides by memberName (the variable's name here).
+        let mut members = BTreeSet::new();
+        for member in terminal.members {
+            if !members.insert(*member) {
+                problems.push(format!(
+                    "terminal \"{name}\": member \"{member}\" is listed twice"
+                ));
+            }
+            if table.find(member).is_some() {
+                continue;
+            }
+            // Terminals are FMI 3.0's: a member is an FMI 3.0 variable, never the FMI 2.0
+            // name of one of its elements.
+            let fmi2_element = table
+                .fmi2()
+                .find(member)
+                .map(|(_, scalar)| table.variables()[scalar.variable].name);
+            problems.push(match fmi2_element {
+                Some(variable) => format!(
+                    "terminal \"{name}\": member \"{member}\" is an FMI 2.0 name; terminals \
+                     exist in FMI 3.0 only, where it is an element of \"{variable}\": name \
+                     \"{variable}\" instead"
+                ),
+                None => format!("terminal \"{name}\": member \"{member}\" is not a variable"),
+            });
         }
     }
 }

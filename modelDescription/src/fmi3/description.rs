@@ -17,6 +17,9 @@ use crate::variable::{Causality, Dependencies, EnumerationType, Shape, Value, Va
 use crate::xml::{format_real, in_memory, start_text, write_unit_definitions, GENERATION_TOOL};
 use crate::INDENT;
 
+/// The description of the independent variable `time`.
+pub const TIME_DESCRIPTION: &str = "simulation time";
+
 /// `modelDescription.xml` of the table's FMU for FMI 3.0, with its instantiation token.
 pub fn model_description_xml<M>(table: &VariableTable<M>) -> String {
     let token = instantiation_token(table);
@@ -123,15 +126,14 @@ pub fn write_description<M>(table: &VariableTable<M>, token: Option<&str>) -> io
     Ok(bytes)
 }
 
-/// Every enumeration type the table's variables declare, once, in table order.
+/// Every enumeration type the table's variables declare, once by name (the name is what
+/// `declaredType` refers to; the same type may sit at two addresses, and the lint refuses two
+/// different types of one name), in table order.
 fn enumeration_types<M>(table: &VariableTable<M>) -> Vec<&'static EnumerationType> {
     let mut types: Vec<&'static EnumerationType> = Vec::new();
     for variable in table.variables() {
         if let Value::Enumeration { declared_type, .. } = &variable.value {
-            if !types
-                .iter()
-                .any(|known| std::ptr::eq(*known, *declared_type))
-            {
+            if !types.iter().any(|known| known.name == declared_type.name) {
                 types.push(declared_type);
             }
         }
@@ -184,7 +186,7 @@ fn write_model_variables<M>(
                 .create_element("Float64")
                 .with_attribute(("name", "time"))
                 .with_attribute(("valueReference", "0"))
-                .with_attribute(("description", "simulation time"))
+                .with_attribute(("description", TIME_DESCRIPTION))
                 .with_attribute(("causality", "independent"))
                 .with_attribute(("variability", "continuous"))
                 .with_attribute(("unit", SECOND.name))
