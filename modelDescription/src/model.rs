@@ -55,8 +55,8 @@ pub trait FmuModel: Default + Clone + Send + Serialize + DeserializeOwned + 'sta
     /// Bring every output up to date with the current inputs, parameters and state at `time`.
     /// The runtime calls it before an output is read (or a step is taken) when something it
     /// depends on has changed since the last call (a set, entering or leaving initialization, a
-    /// step), always on a copy. An `Err` is a failed computation: the runtime keeps the last
-    /// good outputs and calls this no more until the instance is reset or restored. In
+    /// step). An `Err` is a failed computation: the runtime keeps the last good outputs and
+    /// calls this no more until the instance is reset or restored. In
     /// [`Phase::Initialization`] the state is not initialized yet (`exit_initialization` has not
     /// run): compute the outputs from the parameters.
     fn update_outputs(&mut self, time: f64, phase: Phase) -> Result<(), ModelError>;
@@ -64,8 +64,15 @@ pub trait FmuModel: Default + Clone + Send + Serialize + DeserializeOwned + 'sta
     /// Advance from `time` to `time + step` with the inputs held, outputs up to date at `time`
     /// (the runtime calls `update_outputs` first). `time` is the master's communication point
     /// (within 1e-9·max(1, |t|) of the instance's time) and `step` is finite and > 0; the
-    /// instance's new time is `time + step`. Runs on a copy: an `Err` (a failed computation)
-    /// leaves the committed instance as it was. Must not allocate: the runtime allocates
-    /// nothing around it.
+    /// instance's new time is `time + step`. An `Err` (a failed computation) leaves the
+    /// committed instance as it was. Must not allocate: the runtime allocates nothing around it.
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError>;
+
+    /// The model's promise that [`FmuModel::update_outputs`] and [`FmuModel::do_step`] leave
+    /// `self` unchanged whenever they return `Err` (they compute into locals and assign only
+    /// once every check has passed). The runtime then calls them in place; without the promise
+    /// it calls them on a copy and commits the copy on success. Either way a failed computation
+    /// changes nothing, so a model that makes the promise must keep it: each model's tests
+    /// check it, for targeted failures and for random ones.
+    const TRANSACTIONAL: bool = false;
 }

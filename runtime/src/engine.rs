@@ -109,10 +109,15 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
         let Some(phase) = self.state.output_phase() else {
             return Ok(());
         };
-        let mut next = self.model.clone();
-        match next.update_outputs(self.time, phase) {
+        let computed = if M::TRANSACTIONAL {
+            self.model.update_outputs(self.time, phase)
+        } else {
+            let mut next = self.model.clone();
+            next.update_outputs(self.time, phase)
+                .map(|()| self.model = next)
+        };
+        match computed {
             Ok(()) => {
-                self.model = next;
                 self.dirty = false;
                 Ok(())
             }
@@ -123,25 +128,19 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
         }
     }
 
-    /// One step from the master's `point` by `step` (the time rule first), on a copy,
-    /// committed on success; the new time is `point + step`.
+    /// One step from the master's `point` by `step` (the time rule first); a failure changes
+    /// nothing (in place for a [`FmuModel::TRANSACTIONAL`] model, else on a copy committed on
+    /// success). The new time is `point + step`.
     pub fn step(&mut self, point: f64, step: f64) -> Result<(), Fault> {
         let time = self.time;
         let end = check_step(time, self.stop_time, point, step).map_err(Fault::Refused)?;
-        let mut next = self.model.clone();
-        if self.dirty {
-            if let Err(error) = next.update_outputs(time, Phase::Stepping) {
-                return Err(Fault::Failed(format!(
-                    "computing the outputs at t = {time} before the step failed: {error}"
-                )));
-            }
+        if M::TRANSACTIONAL {
+            step_model(&mut self.model, self.dirty, time, point, step)?;
+        } else {
+            let mut next = self.model.clone();
+            step_model(&mut next, self.dirty, time, point, step)?;
+            self.model = next;
         }
-        if let Err(error) = next.do_step(point, step) {
-            return Err(Fault::Failed(format!(
-                "the step from t = {point} with h = {step} failed: {error}"
-            )));
-        }
-        self.model = next;
         self.time = end;
         self.dirty = true;
         Ok(())
@@ -232,4 +231,28 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
         }
         Ok(())
     }
+}
+
+/// The outputs at `time` when they are out of date, then the model's step. An outputs update
+/// that succeeds before a failing step is left in place: the model's outputs are then those of
+/// the committed state and inputs, which is what they would be recomputed to.
+fn step_model<M: FmuModel>(
+    model: &mut M,
+    dirty: bool,
+    time: f64,
+    point: f64,
+    step: f64,
+) -> Result<(), Fault> {
+    if dirty {
+        if let Err(error) = model.update_outputs(time, Phase::Stepping) {
+            return Err(Fault::Failed(format!(
+                "computing the outputs at t = {time} before the step failed: {error}"
+            )));
+        }
+    }
+    model.do_step(point, step).map_err(|error| {
+        Fault::Failed(format!(
+            "the step from t = {point} with h = {step} failed: {error}"
+        ))
+    })
 }

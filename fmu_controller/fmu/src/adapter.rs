@@ -2,8 +2,8 @@
 //! current inputs, the adaptive states advanced over each step with those outputs held.
 
 use controller_model::{
-    advance_adaptation, check_representable, evaluate, reference_in_use, AdaptiveState,
-    ConstraintViolation, ViolationKind, ViolationPhase,
+    advance_adaptation_held, check_representable, evaluate, reference_in_use, AdaptiveState,
+    ConstraintViolation, HoldFactors, ViolationKind, ViolationPhase,
 };
 use model_description::{check_rules, FmuModel, ModelError, ParameterError, Phase, VariableTable};
 
@@ -39,6 +39,9 @@ impl ControllerFmu {
 }
 
 impl FmuModel for ControllerFmu {
+    // update_outputs and do_step compute into locals and assign only when every check passed.
+    const TRANSACTIONAL: bool = true;
+
     fn table() -> &'static VariableTable<Self> {
         table()
     }
@@ -93,7 +96,13 @@ impl FmuModel for ControllerFmu {
 
     fn do_step(&mut self, time: f64, step_size: f64) -> Result<(), ModelError> {
         // The runtime brought the outputs up to date at `time`: e2, e3, h1, h2 held over the step.
-        let next = advance_adaptation(&self.params, &self.adaptive, &self.output, step_size);
+        let hold = if self.hold.belong_to(&self.params, step_size) {
+            self.hold
+        } else {
+            HoldFactors::new(&self.params, step_size)
+        };
+        let next =
+            advance_adaptation_held(&self.params, &self.adaptive, &self.output, step_size, &hold);
         // Extreme gains (Gamma*, 1/sigma*) or step sizes can overflow the adaptive states; the
         // step is then a failed computation (the runtime keeps the last good values).
         check_representable(&next).map_err(|e| {
@@ -104,6 +113,7 @@ impl FmuModel for ControllerFmu {
             ))
         })?;
         self.adaptive = next;
+        self.hold = hold;
         Ok(())
     }
 }

@@ -8,8 +8,8 @@ mod adapter;
 mod table;
 
 use controller_model::{
-    builtin_reference, AdaptiveState, ControllerOutput, ControllerParams, Measurement, Reference,
-    Vec3,
+    builtin_reference, AdaptiveState, ControllerOutput, ControllerParams, HoldFactors, Measurement,
+    Reference, Vec3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +33,8 @@ pub struct ControllerFmu {
     pub output: ControllerOutput,
     /// The experiment's start time: a violation there is an infeasible initial position.
     pub start_time: f64,
+    /// The exact-hold factors of the last step (kept while the step size and the gains are).
+    pub hold: HoldFactors,
 }
 
 impl Default for ControllerFmu {
@@ -53,6 +55,7 @@ impl Default for ControllerFmu {
             adaptive: AdaptiveState::initial(&params),
             output: ControllerOutput::default(),
             start_time: 0.0,
+            hold: HoldFactors::default(),
         }
     }
 }

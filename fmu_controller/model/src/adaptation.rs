@@ -1,6 +1,8 @@
 //! The adaptive states Ŵ1, Ŵ2, D̂_r, D̂_a and their laws, eq. (24) (docs/model.md §2.7), with the
 //! integration over one communication step.
 
+use serde::{Deserialize, Serialize};
+
 use crate::params::{AdaptationMethod, ControllerParams};
 use crate::signals::{AdaptiveState, ControllerOutput};
 use crate::{Vec3, Weights};
@@ -48,6 +50,62 @@ fn hold_factors(lambda: f64, h: f64) -> (f64, f64) {
     (decay, h * phi)
 }
 
+/// The factors (e^{−λh}, (1 − e^{−λh})/λ) of the exact hold of the four laws of (24), which
+/// depend only on Γ, σ and h: a master that keeps its step size and the gains needs them once,
+/// not at every step. They remember what they were computed for.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub struct HoldFactors {
+    /// (h, Γ1, σ1, Γ2, σ2, σ_r, σ_a) the factors belong to.
+    key: [f64; 7],
+    w1: (f64, f64),
+    w2: (f64, f64),
+    dr: (f64, f64),
+    da: (f64, f64),
+}
+
+impl HoldFactors {
+    fn key(p: &ControllerParams, h: f64) -> [f64; 7] {
+        [
+            h, p.gamma1, p.sigma1, p.gamma2, p.sigma2, p.sigma_r, p.sigma_a,
+        ]
+    }
+
+    /// The factors for the gains of `p` and the step `h`.
+    pub fn new(p: &ControllerParams, h: f64) -> Self {
+        // The paper's rates coincide (Γ1σ1 = Γ2σ2, σ_r = σ_a): compute each pair once.
+        let lambda_w1 = p.gamma1 * p.sigma1;
+        let lambda_w2 = p.gamma2 * p.sigma2;
+        let w1 = hold_factors(lambda_w1, h);
+        let w2 = if lambda_w2 == lambda_w1 {
+            w1
+        } else {
+            hold_factors(lambda_w2, h)
+        };
+        let dr = hold_factors(p.sigma_r, h);
+        let da = if p.sigma_a == p.sigma_r {
+            dr
+        } else {
+            hold_factors(p.sigma_a, h)
+        };
+        HoldFactors {
+            key: Self::key(p, h),
+            w1,
+            w2,
+            dr,
+            da,
+        }
+    }
+
+    /// Whether these are the factors of `p` and `h` (bit for bit: a tuned gain or another step
+    /// size needs new ones).
+    pub fn belong_to(&self, p: &ControllerParams, h: f64) -> bool {
+        self.key
+            .iter()
+            .zip(Self::key(p, h))
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+}
+
 /// Advance the adaptive states from t to t + h with e2, e3, h1, h2 of `out` (all at t) held,
 /// by `p.adaptation`:
 /// - [`AdaptationMethod::ExactHold`]: the exact solution of the held dynamics. For Ŵ1,
@@ -59,6 +117,18 @@ pub fn advance_adaptation(
     a: &AdaptiveState,
     out: &ControllerOutput,
     h: f64,
+) -> AdaptiveState {
+    advance_adaptation_held(p, a, out, h, &HoldFactors::new(p, h))
+}
+
+/// [`advance_adaptation`] with the exact-hold factors given: they must belong to `p` and `h`
+/// ([`HoldFactors::belong_to`]); the result is then bit-equal.
+pub fn advance_adaptation_held(
+    p: &ControllerParams,
+    a: &AdaptiveState,
+    out: &ControllerOutput,
+    h: f64,
+    factors: &HoldFactors,
 ) -> AdaptiveState {
     match p.adaptation {
         AdaptationMethod::ExplicitEuler => {
@@ -72,21 +142,10 @@ pub fn advance_adaptation(
         }
         AdaptationMethod::ExactHold => {
             let (f_w1, f_w2, f_dr, f_da) = forcing(out);
-            // The paper's rates coincide (Γ1σ1 = Γ2σ2, σ_r = σ_a): compute each pair once.
-            let lambda_w1 = p.gamma1 * p.sigma1;
-            let lambda_w2 = p.gamma2 * p.sigma2;
-            let (decay_w1, gain_w1) = hold_factors(lambda_w1, h);
-            let (decay_w2, gain_w2) = if lambda_w2 == lambda_w1 {
-                (decay_w1, gain_w1)
-            } else {
-                hold_factors(lambda_w2, h)
-            };
-            let (decay_dr, gain_dr) = hold_factors(p.sigma_r, h);
-            let (decay_da, gain_da) = if p.sigma_a == p.sigma_r {
-                (decay_dr, gain_dr)
-            } else {
-                hold_factors(p.sigma_a, h)
-            };
+            let (decay_w1, gain_w1) = factors.w1;
+            let (decay_w2, gain_w2) = factors.w2;
+            let (decay_dr, gain_dr) = factors.dr;
+            let (decay_da, gain_da) = factors.da;
             AdaptiveState {
                 w1: a.w1 * decay_w1 - f_w1 * (p.gamma1 * gain_w1),
                 w2: a.w2 * decay_w2 - f_w2 * (p.gamma2 * gain_w2),
@@ -117,10 +176,10 @@ pub fn check_representable(adaptive: &AdaptiveState) -> Result<(), String> {
     // Taken on every step: a finite sum of the squares of all 66 values proves each element
     // finite and both Frobenius norms representable, so the element scan below runs only to
     // name the culprit.
-    let sum_of_squares = adaptive.w1.norm_squared()
-        + adaptive.w2.norm_squared()
-        + adaptive.dr.norm_squared()
-        + adaptive.da.norm_squared();
+    let sum_of_squares = sum_of_squares(adaptive.w1.as_slice())
+        + sum_of_squares(adaptive.w2.as_slice())
+        + sum_of_squares(adaptive.dr.as_slice())
+        + sum_of_squares(adaptive.da.as_slice());
     if sum_of_squares.is_finite() {
         return Ok(());
     }
@@ -143,4 +202,23 @@ pub fn check_representable(adaptive: &AdaptiveState) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Σ x² in six independent partial sums: the single running sum is one dependent chain of
+/// additions, which the processor cannot overlap. Only its finiteness is used.
+fn sum_of_squares(values: &[f64]) -> f64 {
+    let mut partial = [0.0_f64; 6];
+    let chunks = values.chunks_exact(6);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (sum, x) in partial.iter_mut().zip(chunk) {
+            *sum += x * x;
+        }
+    }
+    let mut total =
+        (partial[0] + partial[1]) + (partial[2] + partial[3]) + (partial[4] + partial[5]);
+    for x in rest {
+        total += x * x;
+    }
+    total
 }

@@ -21,7 +21,10 @@ pub type Weights = nalgebra::SMatrix<f64, N_NODES, N_JOINTS>;
 /// The RBF basis vector h(Z) ∈ R^l, shared by all joints (docs/model.md §2.6).
 pub type Basis = nalgebra::SVector<f64, N_NODES>;
 
-pub use adaptation::{adaptation_rates, advance_adaptation, check_representable, frobenius_norm};
+pub use adaptation::{
+    adaptation_rates, advance_adaptation, advance_adaptation_held, check_representable,
+    frobenius_norm, HoldFactors,
+};
 pub use barrier::{
     active_barrier, barrier_coordinate, barrier_coupling, barrier_lyapunov, one_minus_sinc, sinc,
     BarrierDistances,

@@ -27,6 +27,9 @@ fn check_torques(params: &PlantParams, state: &PlantState, current: &str) -> Res
 }
 
 impl FmuModel for PlantFmu {
+    // update_outputs and do_step compute into locals and assign only when every check passed.
+    const TRANSACTIONAL: bool = true;
+
     fn table() -> &'static VariableTable<Self> {
         table()
     }
