@@ -34,7 +34,7 @@ fn initialized() -> ControllerFmu {
 
 #[test]
 fn the_controller_promises_it() {
-    assert!(ControllerFmu::TRANSACTIONAL);
+    const { assert!(ControllerFmu::TRANSACTIONAL) };
 }
 
 #[test]

@@ -30,7 +30,7 @@ fn initialized() -> PlantFmu {
 
 #[test]
 fn the_plant_promises_it() {
-    assert!(PlantFmu::TRANSACTIONAL);
+    const { assert!(PlantFmu::TRANSACTIONAL) };
 }
 
 #[test]
