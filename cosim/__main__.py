@@ -92,8 +92,7 @@ def write_case_outputs(result: RunResult, case_dir: Path, csv_interval: float, f
     write_csv(csv, result.columns, grid_rows(result.time, csv_interval))
     written.append(csv)
     if figures and len(result.time) > 1:
-        ctrl = result.parameters.get("controller", {})
-        u_M = tuple(float(ctrl.get(f"u_M[{j}]", d)) for j, d in zip((1, 2, 3), (30.0, 30.0, 20.0)))
+        u_M = claims_mod.voltage_limits(result.parameters["controller"])
         written += list(write_figures(result.columns, result.name, case_dir, u_M).values())
     return written
 

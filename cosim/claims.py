@@ -86,7 +86,10 @@ PAPER_CLAIMS = {
 
 
 def settle_time(t: np.ndarray, e: np.ndarray, band: float) -> float | None:
-    """Earliest row time after which |e| < band at every row; None if the last row is not."""
+    """Earliest row time after which |e| < band at every row; None if the last row is not (or
+    there are no rows)."""
+    if len(t) == 0:
+        return None
     bad = np.nonzero(~(np.abs(e) < band))[0]  # NaN counts as bad
     if len(bad) == 0:
         return float(t[0])
@@ -122,13 +125,99 @@ class CaseClaims:
 
 
 def _f(x: Any) -> float | None:
-    return None if x is None or (isinstance(x, float) and math.isnan(x)) else float(x)
+    """A float for the JSON, None where there is no finite value (no row, or NaN)."""
+    return None if x is None or not math.isfinite(float(x)) else float(x)
+
+
+def _extreme(t: np.ndarray, x: np.ndarray, pick) -> tuple[float | None, float | None]:
+    """(value, time) of ``pick`` (np.nanargmin / np.nanargmax) over the finite rows; (None, None)
+    when there is none."""
+    finite = np.isfinite(x)
+    if not finite.any():
+        return None, None
+    i = int(pick(np.where(finite, x, np.nan)))
+    return float(x[i]), float(t[i])
+
+
+def _max_where(x: np.ndarray, rows: np.ndarray) -> float | None:
+    """max of x over the selected rows, None when none is selected."""
+    return _f(np.max(x[rows])) if rows.any() else None
+
+
+def _joint_metrics(data: Data, t: np.ndarray, j: int, u_M: float) -> dict[str, Any]:
+    q, e1 = np.asarray(data[f"q{j}"], dtype=float), np.asarray(data[f"e1_{j}"], dtype=float)
+    ku, kl = np.asarray(data[f"k_upper{j}"], dtype=float), np.asarray(data[f"k_lower{j}"], dtype=float)
+    absU = np.abs(np.asarray(data[f"U{j}"], dtype=float))
+    absTd = np.abs(np.asarray(data[f"T_d{j}"], dtype=float))
+    upper, lower = ku - q, q - kl
+    margin = np.minimum(upper, lower)
+    min_margin, min_margin_time = _extreme(t, margin, np.nanargmin)
+    side = None
+    if min_margin_time is not None:
+        i = int(np.searchsorted(t, min_margin_time))
+        side = "upper" if upper[i] <= lower[i] else "lower"
+    peak_U, peak_U_time = _extreme(t, absU, np.nanargmax)
+    peak_Td, peak_Td_time = _extreme(t, absTd, np.nanargmax)
+    near_sat = np.nonzero(absU >= SAT_FRACTION * u_M)[0]
+    xi = data.get(f"xi{j}")
+    return {
+        "joint": j,
+        "xi0": _f(xi[0]) if xi is not None and len(xi) else None,
+        "min_margin": min_margin,
+        "min_margin_time": min_margin_time,
+        "min_margin_side": side,
+        "max_abs_e1_after_2s": _max_where(np.abs(e1), t >= CONVERGENCE_FROM - 1e-12),
+        "settle_0.05": settle_time(t, e1, CONVERGENCE_BAND),
+        "settle_0.01": settle_time(t, e1, FINE_BAND),
+        "rms_e1_2_10": rms_window(t, e1, *RMS_WINDOW),
+        "peak_abs_U": peak_U,
+        "peak_abs_U_time": peak_U_time,
+        "u_M": float(u_M),
+        "last_time_U_within_5pct_of_u_M": float(t[near_sat[-1]]) if len(near_sat) else None,
+        "max_abs_U_first_0.1s": _max_where(absU, t <= START_WINDOW + 1e-12),
+        "peak_abs_T_d": peak_Td,
+        "peak_abs_T_d_time": peak_Td_time,
+    }
+
+
+def _weight_metrics(data: Data, t: np.ndarray) -> tuple[dict[str, float | None], bool, bool]:
+    """Peaks, finals and the tail/head ratio of both norms; (metrics, all finite, tail ok).
+    The tail check needs rows on both sides of the 80 % cut: a run too short for it fails it."""
+    weights: dict[str, float | None] = {}
+    finite_w, tail_ok = True, True
+    t_end = float(t[-1]) if len(t) else 0.0
+    for w in ("W1_norm", "W2_norm"):
+        x = np.asarray(data[w], dtype=float)
+        finite_w &= bool(np.all(np.isfinite(x)))
+        weights[f"{w}_peak"], weights[f"{w}_peak_time"] = _extreme(t, x, np.nanargmax)
+        weights[f"{w}_final"] = _f(x[-1]) if len(x) else None
+        head, tail = _head_and_tail(t, t_end, x)
+        if len(head) and len(tail):
+            hmax, tmax = float(np.max(head)), float(np.max(tail))
+            tail_ok &= bool(tmax <= TAIL_GROWTH * hmax)
+            weights[f"{w}_tail_max_over_head_max"] = _f(tmax / hmax) if hmax > 0 else None
+        else:
+            tail_ok = False
+            weights[f"{w}_tail_max_over_head_max"] = None
+    return weights, finite_w and len(t) > 0, tail_ok
+
+
+def _head_and_tail(t: np.ndarray, t_end: float, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x over the first 80 % of the run's time span and over the last 20 %."""
+    if len(t) == 0:
+        return x[:0], x[:0]
+    cut = t[0] + (1 - TAIL_FRACTION) * (t_end - t[0])
+    return x[t < cut], x[t >= cut]
+
+
+def _show(x: float | None, spec: str, missing: str = "not reached") -> str:
+    return missing if x is None else f"{x:{spec}}"
 
 
 def compute_claims(
     data: Data,
     name: str,
-    u_M: tuple[float, ...] = (30.0, 30.0, 20.0),
+    u_M: tuple[float, ...],
     *,
     completed: bool = True,
     stop_time: float | None = None,
@@ -137,75 +226,37 @@ def compute_claims(
 ) -> CaseClaims:
     """Metrics per joint and the yes/no claims for one case.
 
+    ``u_M``: the voltage limits u_M,1..3 the run used (the saturation claim compares with them).
     ``completed``: whether the run reached its stop time (a stopped run fails within_bounds).
     ``claims``: which verdicts to give (default: the paper's for ``name``, else all).
+    Any number of rows is accepted, none included: a metric whose window was not reached is
+    None ("not reached" in the Markdown), and a verdict that cannot be decided is "no".
     """
     t = np.asarray(data["time"], dtype=float)
     t_end = float(t[-1]) if len(t) else 0.0
-    joints: list[dict[str, Any]] = []
-    for j in range(1, N_JOINTS + 1):
-        q, e1 = np.asarray(data[f"q{j}"]), np.asarray(data[f"e1_{j}"])
-        ku, kl = np.asarray(data[f"k_upper{j}"]), np.asarray(data[f"k_lower{j}"])
-        U, Td = np.asarray(data[f"U{j}"]), np.asarray(data[f"T_d{j}"])
-        margin = np.minimum(ku - q, q - kl)
-        imin = int(np.argmin(margin))
-        late = t >= CONVERGENCE_FROM - 1e-12
-        near_sat = np.nonzero(np.abs(U) >= SAT_FRACTION * u_M[j - 1])[0]
-        start = t <= START_WINDOW + 1e-12
-        absU = np.abs(U)
-        joints.append({
-            "joint": j,
-            "xi0": _f(data[f"xi{j}"][0]) if f"xi{j}" in data else None,
-            "min_margin": float(margin[imin]),
-            "min_margin_time": float(t[imin]),
-            "min_margin_side": "upper" if (ku - q)[imin] <= (q - kl)[imin] else "lower",
-            "max_abs_e1_after_2s": float(np.max(np.abs(e1[late]))) if late.any() else None,
-            "settle_0.05": settle_time(t, e1, CONVERGENCE_BAND),
-            "settle_0.01": settle_time(t, e1, FINE_BAND),
-            "rms_e1_2_10": rms_window(t, e1, *RMS_WINDOW),
-            "peak_abs_U": float(absU.max()),
-            "peak_abs_U_time": float(t[int(absU.argmax())]),
-            "u_M": float(u_M[j - 1]),
-            "last_time_U_within_5pct_of_u_M": float(t[near_sat[-1]]) if len(near_sat) else None,
-            "max_abs_U_first_0.1s": float(absU[start].max()) if start.any() else None,
-            "peak_abs_T_d": float(np.max(np.abs(Td))),
-            "peak_abs_T_d_time": float(t[int(np.argmax(np.abs(Td)))]),
-        })
-    weights: dict[str, float | None] = {}
-    finite_w = True
-    tail_ok = True
-    for w in ("W1_norm", "W2_norm"):
-        x = np.asarray(data[w], dtype=float)
-        finite_w &= bool(np.all(np.isfinite(x)))
-        weights[f"{w}_peak"] = float(np.nanmax(x))
-        weights[f"{w}_peak_time"] = float(t[int(np.nanargmax(x))])
-        weights[f"{w}_final"] = float(x[-1])
-        cut = t[0] + (1 - TAIL_FRACTION) * (t_end - t[0])
-        head, tail = x[t < cut], x[t >= cut]
-        if len(head) and len(tail):
-            hmax, tmax = float(np.max(head)), float(np.max(tail))
-            weights[f"{w}_tail_max_over_head_max"] = tmax / hmax if hmax > 0 else (1.0 if tmax == hmax else math.inf)
-            tail_ok &= bool(tmax <= TAIL_GROWTH * hmax)
+    joints = [_joint_metrics(data, t, j, u_M[j - 1]) for j in range(1, N_JOINTS + 1)]
+    weights, finite_w, tail_ok = _weight_metrics(data, t)
 
     margins = [jd["min_margin"] for jd in joints]
+    stopped = "" if completed else (f"; run STOPPED at t = {t_end:.6g} s" if len(t) else
+                                    "; run STOPPED before its first row")
+    after_2s = [jd["max_abs_e1_after_2s"] for jd in joints]
+    first_U = [jd["max_abs_U_first_0.1s"] for jd in joints]
+    ratios = [weights[f"{w}_tail_max_over_head_max"] for w in ("W1_norm", "W2_norm")]
     verdicts = {
-        "within_bounds": (completed and all(m > 0 for m in margins),
-                          "min margins " + ", ".join(f"{m:.4g}" for m in margins)
-                          + ("" if completed else f"; run STOPPED at t = {t_end:.6g} s")),
-        "convergence_2s": (bool(all(jd["max_abs_e1_after_2s"] is not None and jd["max_abs_e1_after_2s"] < CONVERGENCE_BAND
-                                    for jd in joints)),
-                           "max abs(e1) after 2 s: " + ", ".join(
-                               "n/a" if jd["max_abs_e1_after_2s"] is None else f"{jd['max_abs_e1_after_2s']:.3g}" for jd in joints)),
-        "saturation_at_start": (bool(all(jd["max_abs_U_first_0.1s"] is not None
-                                         and jd["max_abs_U_first_0.1s"] >= SAT_FRACTION * jd["u_M"] for jd in joints)),
+        "within_bounds": (completed and all(m is not None and m > 0 for m in margins),
+                          "min margins " + ", ".join(_show(m, ".4g") for m in margins) + stopped),
+        "convergence_2s": (all(e is not None and e < CONVERGENCE_BAND for e in after_2s),
+                           "max abs(e1) after 2 s: " + ", ".join(_show(e, ".3g") for e in after_2s)),
+        "saturation_at_start": (all(u is not None and u >= SAT_FRACTION * jd["u_M"] for u, jd in zip(first_U, joints)),
                                 "max abs(U) in the first 0.1 s: " + ", ".join(
-                                    f"{jd['max_abs_U_first_0.1s']:.4g}/{jd['u_M']:g} V" for jd in joints)),
+                                    f"{u:.4g}/{jd['u_M']:g} V" if u is not None else f"not reached (u_M {jd['u_M']:g} V)"
+                                    for u, jd in zip(first_U, joints))),
         "nn_bounded": (bool(finite_w and tail_ok),
                        f"finite: {'yes' if finite_w else 'no'}; tail/head max ratio "
-                       f"{weights.get('W1_norm_tail_max_over_head_max', float('nan')):.3g} (W1), "
-                       f"{weights.get('W2_norm_tail_max_over_head_max', float('nan')):.3g} (W2)"),
-        "near_bounds": (bool(completed and all(0 < m < NEAR_BOUND for m in margins)),
-                        "min margins " + ", ".join(f"{m:.3g}" for m in margins)),
+                       f"{_show(ratios[0], '.3g', 'not reached')} (W1), {_show(ratios[1], '.3g', 'not reached')} (W2)"),
+        "near_bounds": (completed and all(m is not None and 0 < m < NEAR_BOUND for m in margins),
+                        "min margins " + ", ".join(_show(m, ".3g") for m in margins) + stopped),
     }
     chosen = claims if claims is not None else PAPER_CLAIMS.get(name, list(CLAIM_TEXT))
     claim_list = [{"id": c, "claim": CLAIM_TEXT[c], "criterion": CLAIM_CRITERION[c], "claimed": c in chosen,
@@ -213,17 +264,24 @@ def compute_claims(
                   for c in [*chosen, *(c for c in CLAIM_TEXT if c not in chosen)]]
     info = dict(run_info or {})
     info.setdefault("completed", completed)
-    info.setdefault("t_end", t_end)
+    info.setdefault("t_end", t_end if len(t) else None)
     info.setdefault("rows", int(len(t)))
     if stop_time is not None:
         info.setdefault("stop_time", stop_time)
     return CaseClaims(name=name, joints=joints, weights=weights, claims=claim_list, run=info)
 
 
+def voltage_limits(parameters: Mapping[str, Any]) -> tuple[float, ...]:
+    """u_M,1..3 from a unit's parameter values (a run's ``parameters["controller"]``, which
+    holds every parameter: the FMU's start value or the scenario's override)."""
+    try:
+        return tuple(float(parameters[f"u_M[{j}]"]) for j in range(1, N_JOINTS + 1))
+    except KeyError as e:
+        raise KeyError(f"the controller parameters hold no {e.args[0]}: cannot judge the voltage saturation") from None
+
+
 def claims_from_result(result: Any) -> CaseClaims:
     """compute_claims for a :class:`cosim.driver.RunResult` (u_M from the run's parameters)."""
-    ctrl = result.parameters.get("controller", {})
-    u_M = tuple(float(ctrl.get(f"u_M[{j}]", d)) for j, d in zip((1, 2, 3), (30.0, 30.0, 20.0)))
     dt = np.diff(result.time)
     info = {
         "status": result.status, "message": result.message, "step_size": result.step_size,
@@ -233,8 +291,8 @@ def claims_from_result(result: Any) -> CaseClaims:
         "min_row_spacing": float(dt.min()) if len(dt) else None,
         "max_row_spacing": float(dt.max()) if len(dt) else None,
     }
-    return compute_claims(result.columns, result.name, u_M, completed=result.ok,
-                          stop_time=result.stop_time, run_info=info)
+    return compute_claims(result.columns, result.name, voltage_limits(result.parameters["controller"]),
+                          completed=result.ok, stop_time=result.stop_time, run_info=info)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -242,9 +300,11 @@ def claims_from_result(result: Any) -> CaseClaims:
 # ---------------------------------------------------------------------------------------------
 
 
-def _fmt(x: Any, spec: str, unit: str = "") -> str:
+def _fmt(x: Any, spec: str, unit: str = "", has_rows: bool = True) -> str:
+    """A metric for the table; None is "never" for a time that did not occur in the recorded
+    rows, and "not reached" for a window the run did not reach (or when there are no rows)."""
     if x is None:
-        return "never" if unit == " s" else "n/a"
+        return "never" if unit == " s" and has_rows else "not reached"
     return f"{x:{spec}}{unit}"
 
 
@@ -266,7 +326,13 @@ def case_markdown(cc: CaseClaims) -> str:
     """One case: a metrics table (joints as columns), the weight norms, the verdicts."""
     run = cc.run
     lines = [f"## {cc.name}", ""]
-    status = "completed" if run.get("completed", True) else f"**STOPPED** at t = {run.get('t_end', float('nan')):.6g} s"
+    has_rows = run.get("rows", 1) > 0
+    if run.get("completed", True):
+        status = "completed"
+    elif has_rows:
+        status = f"**STOPPED** at t = {run['t_end']:.6g} s"
+    else:
+        status = "**STOPPED** before its first row"
     desc = [f"run {status}"]
     if "step_size" in run:
         desc.append(f"h = {run['step_size']:g} s, {run.get('ordering', '')}")
@@ -279,11 +345,12 @@ def case_markdown(cc: CaseClaims) -> str:
         lines += [f"> {run['message']}", ""]
     lines += ["| | joint 1 | joint 2 | joint 3 |", "| --- | --- | --- | --- |"]
     for label, key, spec, unit in _ROWS:
-        lines.append(f"| {label} | " + " | ".join(_fmt(jd[key], spec, unit) for jd in cc.joints) + " |")
+        lines.append(f"| {label} | " + " | ".join(_fmt(jd[key], spec, unit, has_rows) for jd in cc.joints) + " |")
     w = cc.weights
-    lines += ["", f"‖Ŵ1‖ peaks at {w['W1_norm_peak']:.4g} (t = {w['W1_norm_peak_time']:.3f} s) and ends at "
-                  f"{w['W1_norm_final']:.4g}; ‖Ŵ2‖ peaks at {w['W2_norm_peak']:.4g} (t = {w['W2_norm_peak_time']:.3f} s) "
-                  f"and ends at {w['W2_norm_final']:.4g}.", "",
+    norms = [f"‖Ŵ{n}‖ peaks at {_fmt(w[f'W{n}_norm_peak'], '.4g', '', has_rows)} "
+             f"(t = {_fmt(w[f'W{n}_norm_peak_time'], '.3f', ' s', has_rows)}) and ends at "
+             f"{_fmt(w[f'W{n}_norm_final'], '.4g', '', has_rows)}" for n in (1, 2)]
+    lines += ["", "; ".join(norms) + "." if has_rows else "No rows: the weight norms were not recorded.", "",
               "| claim of the paper | holds | criterion | measured |", "| --- | --- | --- | --- |"]
     for c in cc.claims:
         verdict = f"**{'yes' if c['holds'] else 'no'}**" if c["claimed"] else \

@@ -59,7 +59,7 @@ def fig_positions(d: Data, name: str, t1: float | None = None) -> Figure:
     return _finish(fig, f"{name}: joint positions with upper and lower bounds (paper Fig. 3 / 7)")
 
 
-def fig_inputs(d: Data, name: str, u_M: tuple[float, ...] = (30.0, 30.0, 20.0), t1: float | None = None) -> Figure:
+def fig_inputs(d: Data, name: str, u_M: tuple[float, ...], t1: float | None = None) -> Figure:
     t = d["time"]
     w = _window(t, t1)
     fig, axes = plt.subplots(3, 2, figsize=(12, 8), sharex=True)
@@ -122,7 +122,7 @@ def fig_weights(d: Data, name: str, t1: float | None = None) -> Figure:
     return _finish(fig, f"{name}: norms of the RBF NN weights (paper Fig. 6)")
 
 
-def fig_zoom(d: Data, name: str, t1: float = ZOOM_END, u_M: tuple[float, ...] = (30.0, 30.0, 20.0)) -> Figure:
+def fig_zoom(d: Data, name: str, u_M: tuple[float, ...], t1: float = ZOOM_END) -> Figure:
     t = d["time"]
     w = _window(t, t1)
     fig, axes = plt.subplots(3, 3, figsize=(14, 8), sharex=True)
@@ -149,19 +149,20 @@ def fig_zoom(d: Data, name: str, t1: float = ZOOM_END, u_M: tuple[float, ...] = 
     return _finish(fig, f"{name}: first {t1:g} s (positions, position errors, voltages)")
 
 
-def build_figures(d: Data, name: str, u_M: tuple[float, ...] = (30.0, 30.0, 20.0)) -> dict[str, Figure]:
-    """Every figure of one case, as matplotlib Figures (the caller closes them)."""
+def build_figures(d: Data, name: str, u_M: tuple[float, ...]) -> dict[str, Figure]:
+    """Every figure of one case, as matplotlib Figures (the caller closes them); ``u_M`` are the
+    run's voltage limits (drawn as ±u_M)."""
     return {
         "positions": fig_positions(d, name),
         "inputs": fig_inputs(d, name, u_M),
         "errors_e1": fig_errors_e1(d, name),
         "errors_e2": fig_errors_e2(d, name),
         "weights": fig_weights(d, name),
-        "zoom": fig_zoom(d, name, ZOOM_END, u_M),
+        "zoom": fig_zoom(d, name, u_M, ZOOM_END),
     }
 
 
-def write_figures(d: Data, name: str, out_dir: str | Path, u_M: tuple[float, ...] = (30.0, 30.0, 20.0),
+def write_figures(d: Data, name: str, out_dir: str | Path, u_M: tuple[float, ...],
                   dpi: int = 120) -> dict[str, Path]:
     """Write ``<out_dir>/<name>_<figure>.png`` for every figure; returns the paths."""
     out_dir = Path(out_dir)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gzip
+import io
 from pathlib import Path
 from typing import Mapping
 
@@ -18,7 +19,9 @@ def read_csv(path: str | Path) -> dict[str, np.ndarray]:
     opener = gzip.open if path.suffix == ".gz" else open
     with opener(path, "rt") as f:
         header = f.readline().strip().split(",")
-        data = np.loadtxt(f, delimiter=",", ndmin=2)
+        body = f.read()
+    # A run stopped before its first row writes the header only.
+    data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2) if body.strip() else np.empty((0, len(header)))
     return {name: data[:, j].copy() for j, name in enumerate(header)}
 
 

@@ -16,7 +16,13 @@ sys.path.insert(0, str(REPO))
 GOLDEN = Path(__file__).resolve().parent / ".." / ".." / ".." / "shared" / "golden"
 
 from cosim import claims as cl  # noqa: E402
+from cosim.modeldesc import read_model_description  # noqa: E402
 from cosim.results import read_csv  # noqa: E402
+
+#: The golden continuous run is case 1 at the controller's defaults: its u_M are the committed
+#: description's start values.
+U_M = cl.voltage_limits({n: v.start for n, v in
+                         read_model_description(REPO / "fmu_controller" / "modelDescription.xml").parameters().items()})
 
 
 def _golden(name: str) -> dict[str, np.ndarray]:
@@ -37,7 +43,7 @@ def golden_merged() -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def golden_claims(golden_merged) -> cl.CaseClaims:
-    return cl.compute_claims(golden_merged, "case1")
+    return cl.compute_claims(golden_merged, "case1", U_M)
 
 
 def printed(x: float, text: str) -> bool:
@@ -100,7 +106,7 @@ def test_rms_is_time_weighted():
 def test_stopped_run_fails_within_bounds(golden_merged):
     cut = golden_merged["time"] <= 0.5
     part = {k: v[cut] for k, v in golden_merged.items()}
-    cc = cl.compute_claims(part, "case1", completed=False)
+    cc = cl.compute_claims(part, "case1", U_M, completed=False)
     verdicts = {c["id"]: c["holds"] for c in cc.claims}
     assert verdicts["within_bounds"] is False
     assert cc.joints[0]["rms_e1_2_10"] is None
@@ -130,7 +136,7 @@ def test_figures_have_data_spanning_the_run(golden_merged, tmp_path):
     from cosim import figures
 
     t0, t1 = golden_merged["time"][0], golden_merged["time"][-1]
-    figs = figures.build_figures(golden_merged, "golden_case1")
+    figs = figures.build_figures(golden_merged, "golden_case1", U_M)
     try:
         assert set(figs) == set(figures.FIGURES)
         for key, fig in figs.items():
@@ -151,6 +157,58 @@ def test_figures_have_data_spanning_the_run(golden_merged, tmp_path):
 
         for fig in figs.values():
             plt.close(fig)
-    paths = figures.write_figures(golden_merged, "golden_case1", tmp_path)
+    paths = figures.write_figures(golden_merged, "golden_case1", tmp_path, U_M)
     for p in paths.values():
         assert p.is_file() and p.stat().st_size > 20_000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ---------------------------------------------------------------------------------------------
+# empty and short runs: every window not reached is None ("not reached"), never an exception
+# ---------------------------------------------------------------------------------------------
+
+
+def _strict_json(obj) -> None:
+    json.dumps(obj, allow_nan=False)  # raises on NaN or infinity: they are not JSON
+
+
+def test_run_without_rows(golden_merged, tmp_path):
+    empty = {k: v[:0] for k, v in golden_merged.items()}
+    cc = cl.compute_claims(empty, "case1", U_M, completed=False)
+    for jd in cc.joints:
+        assert all(jd[k] is None for k in jd if k not in ("joint", "u_M")), jd
+    assert all(v is None for v in cc.weights.values())
+    assert not any(c["holds"] for c in cc.claims)
+    assert cc.run["rows"] == 0 and cc.run["t_end"] is None
+    _strict_json(cc.to_dict())
+    md = cl.write_claims([cc], str(tmp_path / "claims.md"), str(tmp_path / "claims.json"))
+    assert "STOPPED** before its first row" in md and "| min margin to the bounds (whole run) | not reached |" in md
+
+
+def test_run_with_one_row(golden_merged):
+    one = {k: v[:1] for k, v in golden_merged.items()}
+    cc = cl.compute_claims(one, "case1", U_M, completed=False)
+    for j, jd in enumerate(cc.joints, start=1):
+        # the one row's margin, computed here from its columns
+        want = min(one[f"k_upper{j}"][0] - one[f"q{j}"][0], one[f"q{j}"][0] - one[f"k_lower{j}"][0])
+        assert jd["min_margin"] == pytest.approx(want, rel=1e-15) and jd["min_margin_time"] == 0.0
+        assert jd["rms_e1_2_10"] is None and jd["max_abs_e1_after_2s"] is None
+        assert jd["peak_abs_U"] == pytest.approx(abs(one[f"U{j}"][0]), rel=1e-15)
+    # one row has no tail to compare with its head: the verdict cannot hold
+    verdicts = {c["id"]: c for c in cc.claims}
+    assert not verdicts["nn_bounded"]["holds"] and "not reached" in verdicts["nn_bounded"]["detail"]
+    assert not verdicts["within_bounds"]["holds"]
+    _strict_json(cc.to_dict())
+
+
+def test_run_stopped_inside_the_start_window(golden_merged):
+    """Stopped at 0.05 s: the 0.1 s window is judged on what was reached (the golden run's
+    |U| is at 0.95 u_M from its first row); the windows from 2 s on are not reached."""
+    cut = golden_merged["time"] <= 0.05 + 1e-12
+    part = {k: v[cut] for k, v in golden_merged.items()}
+    cc = cl.compute_claims(part, "case1", U_M, completed=False)
+    verdicts = {c["id"]: c for c in cc.claims}
+    assert verdicts["saturation_at_start"]["holds"]
+    assert not verdicts["convergence_2s"]["holds"]
+    assert verdicts["convergence_2s"]["detail"] == "max abs(e1) after 2 s: not reached, not reached, not reached"
+    assert all(jd["settle_0.05"] is None or jd["settle_0.05"] <= 0.05 for jd in cc.joints)
+    _strict_json(cc.to_dict())

@@ -141,7 +141,7 @@ def test_case1_vs_golden_continuous(case1):
     dq_early, dq_late = _max_dq(case1, g, idx, early), _max_dq(case1, g, idx, late)
     dU = _max_dU(case1, g, idx, g["time"] > 0.06)
     mine = cl.claims_from_result(case1)
-    ref = cl.compute_claims(g, "case1")
+    ref = cl.compute_claims(g, "case1", cl.voltage_limits(case1.parameters["controller"]))
     print(f"case 1 vs continuous: max |dq| {dq_early:.3g} (t < 2 s), {dq_late:.3g} (t >= 2 s); max |dU| (t > 0.06 s) {dU:.3g} V")
     assert dq_early <= 2e-3
     assert dq_late <= 1e-5
