@@ -1,6 +1,8 @@
-"""Co-simulation master for the plant and controller FMUs, on fmpy's low-level ``FMU2Slave``.
+"""Co-simulation master for the plant and controller FMUs: the closed loop, one run at a time.
 
-The closed loop of INTERFACE.md::
+The FMUs are called through their C functions with ctypes (``cosim.fmu``); :func:`run` takes a
+scenario and returns a :class:`RunResult` (the recorded trajectory, or how far it got and why it
+stopped). The closed loop of INTERFACE.md::
 
     plant.q[i] -> controller.q[i]   plant.qd[i] -> controller.qd[i]   plant.I[i] -> controller.I[i]
     controller.U[i] -> plant.U[i]
@@ -11,7 +13,7 @@ Two orderings of the exchange at each communication point t_k = k h:
     read plant q, qd, I (t_k) -> set controller inputs -> read controller U (direct
     feedthrough: U(t_k) is computed from the measurements of t_k) -> set plant U ->
     fmi2DoStep(t_k, h) on the controller, then on the plant. U is held over [t_k, t_k + h].
-    This is the scheme of golden/case1_cosim_h1e-4.csv.gz.
+    This is the scheme of the golden co-simulation (case1_cosim_h1e-4.csv.gz).
 
 ``jacobi``
     fmi2DoStep(t_k, h) on both units, then exchange: read *all* outputs first (plant y(t_k+1);
@@ -27,45 +29,41 @@ computed from the measurements of t_k; U is the voltage held over [t_k, t_k + h]
 row is t = stop_time (one more exchange, no step). For Jacobi, the controller columns are what
 the controller published at t_k (computed from the measurements of t_{k-1}).
 
-Recording: every step while t < ``fine_until`` (default 0.1 s, where the fast transient is),
-then every ``record_every`` steps (default: the number of steps in 1e-4 s, i.e. every step at
-h = 1e-4). A recorded step costs one GetReal of all 44 controller diagnostics instead of the
-3 values of U (U comes first in that value-reference list, so an unrecorded step reads only
-the first 3 entries of the same arrays) plus two numpy row copies.
+Recording (``cosim.schedule``): every step while t < ``fine_until`` (default 0.1 s), then every
+``record_every`` steps (default: every 1e-4 s). A recorded step costs one GetReal of all 44
+controller diagnostics instead of the 3 values of U (U comes first in that value-reference
+list, so an unrecorded step reads only the first 3 entries of the same arrays) plus two numpy
+row copies.
 
 Speed: every value-reference list and value buffer is a ctypes array built once; the ctypes
-functions are called directly (no per-call list building or exception machinery of fmpy's
-``getReal``/``setReal``); plant outputs are written by GetReal into the very buffer that
-SetReal passes to the controller (same order of q, qd, I), so there is no copying.
+functions are called directly; plant outputs are written by GetReal into the very buffer that
+SetReal passes to the controller (same order of q, qd, I), so there is no copying. A status is
+looked at only when it is not OK (``if st := call(...)``): the slow path decides.
 """
 
 from __future__ import annotations
 
-import atexit
-import ctypes
-import math
-import shutil
+import os
 import sys
-import tempfile
 import time as _time
-import zipfile
-from ctypes import POINTER, byref, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+from ctypes import c_double
 from dataclasses import dataclass, field
 from pathlib import Path
+
 import numpy as np
 
+from .fmu import (FMI2_DISCARD, FmuFailure, FmuInstance, FmuLog, FmuUnit, LogRecord, existing_fmu,  # noqa: F401
+                  load_unit)
 from .modeldesc import ModelDescription, ScalarVariable, read_model_description
-from .scenario import Scenario, Value, effective_parameters, resolve
+from .scenario import Scenario, ScenarioError, Value, effective_parameters, resolve
+from .schedule import Schedule
 
 N_JOINTS = 3
 ORDERINGS = ("gauss-seidel", "jacobi")
-
-FMI2_OK, FMI2_WARNING, FMI2_DISCARD, FMI2_ERROR, FMI2_FATAL, FMI2_PENDING = range(6)
-STATUS_NAMES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
-FMI2_COSIMULATION = 1
+UNITS = ("plant", "controller")
 
 # ---------------------------------------------------------------------------------------------
-# What is recorded, with the column names of the golden files (golden/README.md).
+# What is exchanged and recorded, with the column names of the golden files
 # ---------------------------------------------------------------------------------------------
 
 #: Plant outputs read at every step, in the order of the controller's measurement inputs.
@@ -73,6 +71,8 @@ PLANT_OUTPUTS = [f"{v}[{i}]" for v in ("q", "qd", "I") for i in range(1, 4)]
 PLANT_COLUMNS = [f"{c}{i}" for c in ("q", "qdot", "I") for i in range(1, 4)]
 #: Controller measurement inputs, same order as PLANT_OUTPUTS (the plant buffer is passed as is).
 CONTROLLER_INPUTS = PLANT_OUTPUTS
+#: Plant inputs set from the controller's first three outputs.
+PLANT_INPUTS = [f"U[{i}]" for i in range(1, 4)]
 #: Controller outputs recorded; U[1..3] MUST come first (an unrecorded step reads only those).
 _CTRL_VECTORS = [  # (FMU base name, column prefix)
     ("U", "U"), ("u", "u"), ("T_d", "T_d"), ("tau_d", "tau_d"), ("e1", "e1_"), ("e2", "e2_"),
@@ -89,172 +89,15 @@ GOLDEN_ORDER = (
     + [f"{p}{i}" for p in ("xi", "alpha", "tau_d", "Dr", "Da", "x_d") for i in range(1, 4)]
 )
 assert sorted(GOLDEN_ORDER) == sorted(["time"] + PLANT_COLUMNS + CONTROLLER_COLUMNS)
+assert PLANT_INPUTS == CONTROLLER_OUTPUTS[:3]
+
+# The calls of the loop, as failure reports name them.
+GET_MEASURED, SET_MEASURED = "fmi2GetReal(q, qd, I)", "fmi2SetReal(q, qd, I)"
+GET_U, GET_ALL, SET_U, DO_STEP = "fmi2GetReal(U)", "fmi2GetReal(U, diagnostics)", "fmi2SetReal(U)", "fmi2DoStep"
 
 # ---------------------------------------------------------------------------------------------
-# FMU logger: one C callback for every instance (fmpy's variadic-format proxy keeps a single
-# global Python logger, so there must be exactly one), dispatching into a per-run list.
+# The result
 # ---------------------------------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class LogRecord:
-    instance: str
-    status: int
-    category: str
-    message: str
-
-    def __str__(self) -> str:
-        return f"[{self.instance}] {STATUS_NAMES[self.status] if 0 <= self.status < 6 else self.status}: {self.message}"
-
-
-_LOG: list[LogRecord] = []
-_ECHO_LOG = False
-
-
-def _decode(b: bytes | None) -> str:
-    return b.decode("utf-8", errors="replace") if b else ""
-
-
-def _logger(env: int | None, instance: bytes | None, status: int, category: bytes | None, message: bytes | None) -> None:
-    # Must never raise into C.
-    try:
-        rec = LogRecord(_decode(instance), int(status), _decode(category), _decode(message))
-        _LOG.append(rec)
-        if _ECHO_LOG:
-            print(str(rec), file=sys.stderr)
-    except Exception:  # pragma: no cover - defensive
-        pass
-
-
-def _make_callbacks():  # -> fmpy.fmi2.fmi2CallbackFunctions
-    from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
-
-    cb = fmi2CallbackFunctions()
-    cb.logger = fmi2CallbackLoggerTYPE(_logger)
-    # NULL allocateMemory/freeMemory: the FMUs declare canNotUseMemoryManagementFunctions.
-    cb.componentEnvironment = None
-    try:  # fmpy's C proxy formats printf-style messages before they reach Python
-        from fmpy.logging import addLoggerProxy
-
-        addLoggerProxy(byref(cb))
-    except Exception:  # pragma: no cover - the raw format string is still logged
-        pass
-    return cb
-
-
-_CALLBACKS = None
-
-
-def _callbacks():
-    global _CALLBACKS
-    if _CALLBACKS is None:
-        _CALLBACKS = _make_callbacks()
-    return _CALLBACKS
-
-
-# ---------------------------------------------------------------------------------------------
-# One FMU: extracted once per process, library loaded once, instances made per run.
-# ---------------------------------------------------------------------------------------------
-
-
-class FmuUnit:
-    """An extracted FMU with its library loaded through fmpy's ``FMU2Slave``.
-
-    The raw ctypes functions are bound once (with their argtypes) for the hot loop.
-    """
-
-    def __init__(self, fmu_path: str | Path, role: str) -> None:
-        from fmpy.fmi2 import FMU2Slave
-
-        self.path = Path(fmu_path)
-        self.role = role
-        self.md: ModelDescription = read_model_description(self.path)
-        self.unzip_dir = tempfile.mkdtemp(prefix=f"cosim_{role}_")
-        atexit.register(shutil.rmtree, self.unzip_dir, True)
-        with zipfile.ZipFile(self.path) as zf:
-            zf.extractall(self.unzip_dir)
-        self.slave = FMU2Slave(
-            guid=self.md.guid,
-            modelIdentifier=self.md.model_identifier,
-            unzipDirectory=self.unzip_dir,
-            instanceName=role,
-        )
-        dll = self.slave.dll
-        vr_p, dbl_p, int_p = POINTER(c_uint), POINTER(c_double), POINTER(c_int)
-
-        def bind(name: str, restype, *argtypes):
-            f = getattr(dll, name)
-            f.restype = restype
-            f.argtypes = list(argtypes)
-            return f
-
-        self.Instantiate = bind("fmi2Instantiate", c_void_p, c_char_p, c_int, c_char_p, c_char_p, c_void_p, c_int, c_int)
-        self.FreeInstance = bind("fmi2FreeInstance", None, c_void_p)
-        self.SetDebugLogging = bind("fmi2SetDebugLogging", c_int, c_void_p, c_int, c_size_t, POINTER(c_char_p))
-        self.SetupExperiment = bind("fmi2SetupExperiment", c_int, c_void_p, c_int, c_double, c_double, c_int, c_double)
-        self.EnterInitializationMode = bind("fmi2EnterInitializationMode", c_int, c_void_p)
-        self.ExitInitializationMode = bind("fmi2ExitInitializationMode", c_int, c_void_p)
-        self.Terminate = bind("fmi2Terminate", c_int, c_void_p)
-        self.GetReal = bind("fmi2GetReal", c_int, c_void_p, vr_p, c_size_t, dbl_p)
-        self.SetReal = bind("fmi2SetReal", c_int, c_void_p, vr_p, c_size_t, dbl_p)
-        self.GetInteger = bind("fmi2GetInteger", c_int, c_void_p, vr_p, c_size_t, int_p)
-        self.SetInteger = bind("fmi2SetInteger", c_int, c_void_p, vr_p, c_size_t, int_p)
-        self.GetBoolean = bind("fmi2GetBoolean", c_int, c_void_p, vr_p, c_size_t, int_p)
-        self.SetBoolean = bind("fmi2SetBoolean", c_int, c_void_p, vr_p, c_size_t, int_p)
-        self.DoStep = bind("fmi2DoStep", c_int, c_void_p, c_double, c_double, c_int)
-
-    def instantiate(self, instance_name: str) -> int:
-        """fmi2Instantiate with the shared logger; returns the component pointer (non-zero)."""
-        resource = (Path(self.unzip_dir) / "resources").as_uri()
-        c = self.Instantiate(
-            instance_name.encode(), FMI2_COSIMULATION, self.md.guid.encode(), resource.encode(),
-            ctypes.addressof(_callbacks()), 0, 0,
-        )
-        if not c:
-            raise FmuFailure(self.role, "fmi2Instantiate", 0.0, FMI2_ERROR, _messages_of(instance_name, 0))
-        # loggingOn = false at fmi2Instantiate, then switch on just the two status categories: a
-        # master reports errors and warnings, and logAll/logEvents would send every call through
-        # this Python callback (6 per step: it doubled the per-step cost with the Rust FMUs, which
-        # read loggingOn = true as "every category on" and SetDebugLogging as "switch these on").
-        # Errors are logged whatever the categories say (INTERFACE.md).
-        cats = (c_char_p * 2)(b"logStatusError", b"logStatusWarning")
-        self.SetDebugLogging(c, 1, 2, cats)
-        return c
-
-
-_UNITS: dict[tuple[str, float], FmuUnit] = {}
-
-
-def load_unit(fmu_path: str | Path, role: str) -> FmuUnit:
-    """Extract and load an FMU once per process (keyed by path and modification time)."""
-    p = Path(fmu_path).resolve()
-    if not p.is_file():
-        raise FileNotFoundError(
-            f"{role} FMU not found at {p}. Build the FMUs first: run `cargo fmu` in the repository "
-            f"root (writes target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu), or pass --fmu-dir."
-        )
-    key = (str(p), p.stat().st_mtime)
-    if key not in _UNITS:
-        _UNITS[key] = FmuUnit(p, role)
-    return _UNITS[key]
-
-
-# ---------------------------------------------------------------------------------------------
-# Results
-# ---------------------------------------------------------------------------------------------
-
-
-class FmuFailure(Exception):
-    """An FMU call returned Discard, Error or Fatal."""
-
-    def __init__(self, unit: str, call: str, t: float, status: int, fmu_messages: list[str]) -> None:
-        self.unit, self.call, self.t, self.status, self.fmu_messages = unit, call, t, status, fmu_messages
-        msg = "; ".join(fmu_messages) if fmu_messages else "(the FMU logged no message)"
-        super().__init__(f"{unit} FMU: {call} returned fmi2{STATUS_NAMES[status] if 0 <= status < 6 else status} at t = {t:.6g} s: {msg}")
-
-
-def _messages_of(instance: str, since: int) -> list[str]:
-    return [r.message for r in _LOG[since:] if r.instance == instance and r.status >= FMI2_WARNING]
 
 
 @dataclass
@@ -298,34 +141,116 @@ class RunResult:
 
 
 # ---------------------------------------------------------------------------------------------
-# The run
+# The pieces of a run
 # ---------------------------------------------------------------------------------------------
 
 
-def _vr_array(md: ModelDescription, names: list[str], role: str) -> ctypes.Array:
-    missing = [n for n in names if n not in md.variables]
-    if missing:
-        raise KeyError(f"{role} FMU ({md.model_identifier}) lacks the variables {missing} of INTERFACE.md")
-    return (c_uint * len(names))(*(md.variables[n].value_reference for n in names))
+def read_descriptions(plant_fmu: str | Path, controller_fmu: str | Path) -> dict[str, ModelDescription]:
+    """Both model descriptions, read from the .fmu zips (nothing extracted or loaded)."""
+    return {"plant": read_model_description(existing_fmu(plant_fmu, "plant")),
+            "controller": read_model_description(existing_fmu(controller_fmu, "controller"))}
 
 
-def _set_parameters(unit: FmuUnit, c: int, items: list[tuple[ScalarVariable, Value]]) -> None:
-    """One Set call per base type, with every override of that type."""
-    for type_name, setter, ctype in (("Real", unit.SetReal, c_double), ("Integer", unit.SetInteger, c_int),
-                                     ("Boolean", unit.SetBoolean, c_int)):
-        chosen = [(v, val) for v, val in items if v.type == type_name]
-        if not chosen:
-            continue
-        vrs = (c_uint * len(chosen))(*(v.value_reference for v, _ in chosen))
-        vals = (ctype * len(chosen))(*(int(val) if type_name != "Real" else float(val) for _, val in chosen))
-        since = len(_LOG)
-        st = setter(c, vrs, len(chosen), vals)
-        if st >= FMI2_DISCARD:
-            names = ", ".join(f"{v.name}={val}" for v, val in chosen)
-            raise FmuFailure(unit.role, f"fmi2Set{type_name}({names})", 0.0, st, _messages_of(unit.role, since))
+class Wiring:
+    """The value references of the loop's connections, as ctypes arrays built once."""
+
+    def __init__(self, plant: FmuUnit, controller: FmuUnit) -> None:
+        self.plant_out = plant.value_references(PLANT_OUTPUTS)
+        self.controller_in = controller.value_references(CONTROLLER_INPUTS)
+        self.controller_out = controller.value_references(CONTROLLER_OUTPUTS)
+        self.plant_in = plant.value_references(PLANT_INPUTS)
 
 
-class _Progress:
+def plan_run(scenario: Scenario, record_every: int | None = None, fine_until: float = 0.1) -> Schedule:
+    """The run's schedule; ScenarioError if its rows would not fit in memory (they are
+    preallocated: more than half of this machine's memory is refused)."""
+    try:
+        plan = Schedule.plan(scenario.step_size, scenario.stop_time, record_every, fine_until)
+    except ValueError as e:
+        raise ScenarioError(f"scenario {scenario.name!r}: {e}") from None
+    need = plan.n_rows * (1 + len(PLANT_OUTPUTS) + len(CONTROLLER_OUTPUTS)) * 8
+    try:
+        limit = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE") // 2
+    except (ValueError, OSError):  # pragma: no cover - not a POSIX system
+        limit = need
+    if need > limit:
+        raise ScenarioError(
+            f"scenario {scenario.name!r}: stop_time {plan.stop_time:g} s at h = {plan.step_size:g} s is "
+            f"{plan.n_steps} steps and {plan.n_rows} recorded rows ({need / 2**30:.1f} GiB), more than half this "
+            f"machine's memory: record fewer rows (--record-every) or shorten the run")
+    return plan
+
+
+class Rows:
+    """The exchange buffers and the preallocated result rows."""
+
+    def __init__(self, schedule: Schedule) -> None:
+        n_p, n_c, n = len(PLANT_OUTPUTS), len(CONTROLLER_OUTPUTS), schedule.n_rows
+        self.plant_buffer = (c_double * n_p)()
+        self.controller_buffer = (c_double * n_c)()
+        self.plant_view = np.ctypeslib.as_array(self.plant_buffer)
+        self.controller_view = np.ctypeslib.as_array(self.controller_buffer)
+        # Column-major: each result column is then a contiguous view (no copy at the end).
+        self.time = np.empty(n)
+        self.plant = np.empty((n, n_p), order="F")
+        self.controller = np.empty((n, n_c), order="F")
+
+    def columns(self, n: int) -> dict[str, np.ndarray]:
+        """The first ``n`` rows, by column, in GOLDEN_ORDER."""
+        cols = {"time": self.time[:n]}
+        for j, name in enumerate(PLANT_COLUMNS):
+            cols[name] = self.plant[:n, j]
+        for j, name in enumerate(CONTROLLER_COLUMNS):
+            cols[name] = self.controller[:n, j]
+        return {name: cols[name] for name in GOLDEN_ORDER}
+
+
+class InstancePair:
+    """Both units instantiated, given the scenario's values and initialized (``with`` block);
+    freed on exit, the one that failed without fmi2Terminate."""
+
+    def __init__(self, plant: FmuUnit, controller: FmuUnit, settings: dict[str, list[tuple[ScalarVariable, Value]]],
+                 stop_time: float, log: FmuLog) -> None:
+        self.units = {"plant": plant, "controller": controller}
+        self.settings, self.stop_time, self.log = settings, stop_time, log
+        self.instances: dict[str, FmuInstance] = {}
+        self.failed_unit: str | None = None
+
+    @property
+    def plant(self) -> FmuInstance:
+        return self.instances["plant"]
+
+    @property
+    def controller(self) -> FmuInstance:
+        return self.instances["controller"]
+
+    def __enter__(self) -> InstancePair:
+        try:
+            for role in UNITS:
+                self.instances[role] = self.units[role].instantiate(role, self.log)
+            for role in UNITS:
+                self.instances[role].set_values(self.settings[role])
+                self.instances[role].initialize(self.stop_time)
+        except FmuFailure as e:
+            self.failed_unit = e.unit
+            self.close()
+            raise
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        for role, inst in self.instances.items():
+            inst.free(terminate=role != self.failed_unit)
+
+    def on_status(self, status: int, role: str, call: str, t: float) -> None:
+        """A call returned non-OK: a warning passes (it is in the log), the rest stop the run."""
+        if status >= FMI2_DISCARD:
+            raise self.instances[role].failure(status, call, t)
+
+
+class Progress:
     """A single updating line on stderr: at every 2 % of the steps, or after 1 s without one
     (but not more often than every 0.1 s). Checked only every ``check_every`` steps."""
 
@@ -353,6 +278,158 @@ class _Progress:
             sys.stderr.flush()
 
 
+@dataclass
+class LoopEnd:
+    """How a stepping loop ended: steps completed, rows written, and the failure if it stopped."""
+
+    steps_done: int
+    rows: int
+    failure: FmuFailure | None
+
+
+# ---------------------------------------------------------------------------------------------
+# The two stepping loops. Each is one function of local variables: attribute look-ups and
+# calls inside the loop are what a Python master pays for per step.
+# ---------------------------------------------------------------------------------------------
+
+
+def gauss_seidel_loop(pair: InstancePair, wiring: Wiring, rows: Rows, plan: Schedule, progress: Progress) -> LoopEnd:
+    """At each t_k: exchange (plant -> controller -> plant), record, step controller then plant."""
+    cp, cc = pair.plant.handle, pair.controller.handle
+    plant, ctrl = pair.plant.unit, pair.controller.unit
+    p_get, p_set, p_step = plant.GetReal, plant.SetReal, plant.DoStep
+    c_get, c_set, c_step = ctrl.GetReal, ctrl.SetReal, ctrl.DoStep
+    p_out, c_in, c_out, p_in = wiring.plant_out, wiring.controller_in, wiring.controller_out, wiring.plant_in
+    pbuf, cbuf, pview, cview = rows.plant_buffer, rows.controller_buffer, rows.plant_view, rows.controller_view
+    T, P, C = rows.time, rows.plant, rows.controller
+    n_p, n_c = len(pbuf), len(cbuf)
+    h, n_steps, last_k, h_last = plan.step_size, plan.n_steps, plan.n_steps - 1, plan.last_step
+    fine, every = plan.fine_steps, plan.record_every
+    on_status = pair.on_status
+    next_check = progress.check_every
+    rec = done = 0
+    t = 0.0
+    try:
+        for k in range(n_steps):
+            t = k * h
+            record = k < fine or k % every == 0
+            if st := p_get(cp, p_out, n_p, pbuf):
+                on_status(st, "plant", GET_MEASURED, t)
+            if st := c_set(cc, c_in, n_p, pbuf):
+                on_status(st, "controller", SET_MEASURED, t)
+            # U first in c_out: an unrecorded step reads just U[1..3] into cbuf[0:3].
+            if st := c_get(cc, c_out, n_c if record else 3, cbuf):
+                on_status(st, "controller", GET_U, t)
+            if st := p_set(cp, p_in, 3, cbuf):
+                on_status(st, "plant", SET_U, t)
+            if record:
+                T[rec] = t
+                P[rec] = pview
+                C[rec] = cview
+                rec += 1
+            step = h if k != last_k else h_last
+            if st := c_step(cc, t, step, 1):
+                on_status(st, "controller", DO_STEP, t)
+            if st := p_step(cp, t, step, 1):
+                on_status(st, "plant", DO_STEP, t)
+            done = k + 1
+            if k == next_check:
+                next_check += progress.check_every
+                progress.update(k, t)
+        # The last row, at t = stop: one more exchange, no step.
+        t = plan.stop_time
+        if st := p_get(cp, p_out, n_p, pbuf):
+            on_status(st, "plant", GET_MEASURED, t)
+        if st := c_set(cc, c_in, n_p, pbuf):
+            on_status(st, "controller", SET_MEASURED, t)
+        if st := c_get(cc, c_out, n_c, cbuf):
+            on_status(st, "controller", GET_ALL, t)
+        T[rec], P[rec], C[rec] = t, pview, cview
+        rec += 1
+    except FmuFailure as failure:
+        return LoopEnd(done, rec, failure)
+    return LoopEnd(done, rec, None)
+
+
+def jacobi_loop(pair: InstancePair, wiring: Wiring, rows: Rows, plan: Schedule, progress: Progress) -> LoopEnd:
+    """A consistent exchange at t_0; then at each t_k: record, step both, read all outputs, set
+    all inputs."""
+    cp, cc = pair.plant.handle, pair.controller.handle
+    plant, ctrl = pair.plant.unit, pair.controller.unit
+    p_get, p_set, p_step = plant.GetReal, plant.SetReal, plant.DoStep
+    c_get, c_set, c_step = ctrl.GetReal, ctrl.SetReal, ctrl.DoStep
+    p_out, c_in, c_out, p_in = wiring.plant_out, wiring.controller_in, wiring.controller_out, wiring.plant_in
+    pbuf, cbuf, pview, cview = rows.plant_buffer, rows.controller_buffer, rows.plant_view, rows.controller_view
+    T, P, C = rows.time, rows.plant, rows.controller
+    n_p, n_c = len(pbuf), len(cbuf)
+    h, n_steps, last_k, h_last, stop = plan.step_size, plan.n_steps, plan.n_steps - 1, plan.last_step, plan.stop_time
+    fine, every = plan.fine_steps, plan.record_every
+    on_status = pair.on_status
+    next_check = progress.check_every
+    rec = done = 0
+    t = 0.0
+    try:
+        if st := p_get(cp, p_out, n_p, pbuf):
+            on_status(st, "plant", GET_MEASURED, t)
+        if st := c_set(cc, c_in, n_p, pbuf):
+            on_status(st, "controller", SET_MEASURED, t)
+        if st := c_get(cc, c_out, n_c, cbuf):
+            on_status(st, "controller", GET_ALL, t)
+        if st := p_set(cp, p_in, 3, cbuf):
+            on_status(st, "plant", SET_U, t)
+        for k in range(n_steps):
+            t = k * h
+            if k < fine or k % every == 0:
+                T[rec] = t
+                P[rec] = pview
+                C[rec] = cview
+                rec += 1
+            step = h if k != last_k else h_last
+            if st := c_step(cc, t, step, 1):
+                on_status(st, "controller", DO_STEP, t)
+            if st := p_step(cp, t, step, 1):
+                on_status(st, "plant", DO_STEP, t)
+            done = k + 1
+            t = done * h if k != last_k else stop
+            # The next exchange is a row: read every controller output, not only U.
+            row_next = done < fine or done % every == 0 or k == last_k
+            # Read everything first (the controller still holds y(t_k)), then set.
+            if st := p_get(cp, p_out, n_p, pbuf):
+                on_status(st, "plant", GET_MEASURED, t)
+            if st := c_get(cc, c_out, n_c if row_next else 3, cbuf):
+                on_status(st, "controller", GET_U, t)
+            if st := c_set(cc, c_in, n_p, pbuf):
+                on_status(st, "controller", SET_MEASURED, t)
+            if st := p_set(cp, p_in, 3, cbuf):
+                on_status(st, "plant", SET_U, t)
+            if k == next_check:
+                next_check += progress.check_every
+                progress.update(k, t)
+        T[rec], P[rec], C[rec] = stop, pview, cview
+        rec += 1
+    except FmuFailure as failure:
+        return LoopEnd(done, rec, failure)
+    return LoopEnd(done, rec, None)
+
+
+LOOPS = {"gauss-seidel": gauss_seidel_loop, "jacobi": jacobi_loop}
+
+
+def failure_report(failure: FmuFailure, plan: Schedule, steps_done: int, last_row_time: float | None) -> str:
+    """One paragraph: which unit, which call, when, what the FMU said, and what is kept."""
+    says = failure.fmu_says().rstrip()
+    end = "" if says.endswith((".", "!", "?")) else "."
+    kept = (f"Rows up to t = {last_row_time:.6g} s are kept." if last_row_time is not None
+            else "There are no rows (it failed before the first).")
+    return (f"{failure.unit} FMU failed in {failure.call} at t = {failure.t:.6g} s "
+            f"(after {steps_done} of {plan.n_steps} steps, h = {plan.step_size:g} s); FMU says: {says}{end} {kept}")
+
+
+# ---------------------------------------------------------------------------------------------
+# One run
+# ---------------------------------------------------------------------------------------------
+
+
 def run(
     plant_fmu: str | Path,
     controller_fmu: str | Path,
@@ -369,178 +446,46 @@ def run(
     The scenario is checked against both model descriptions (read from the .fmu zips) before
     anything is extracted or instantiated; a bad one raises :class:`~cosim.scenario.ScenarioError`.
     A failing FMU call does not raise: the result has ``status == "error"``, the failing unit,
-    call and time, the FMU's log message, and every row recorded up to the failure.
+    call and time, the FMU's log message, and every row recorded up to the failure. The FMU
+    log of the run (``result.log``) holds this run's messages only.
     """
-    global _ECHO_LOG
     if ordering not in ORDERINGS:
         raise ValueError(f"ordering must be one of {ORDERINGS}, got {ordering!r}")
-    # --- check the scenario against the descriptions: nothing instantiated yet -------------
-    descriptions = {
-        "plant": read_model_description(_existing(plant_fmu, "plant")),
-        "controller": read_model_description(_existing(controller_fmu, "controller")),
-    }
+    descriptions = read_descriptions(plant_fmu, controller_fmu)
     settings = resolve(scenario, descriptions)
-    h, stop = float(scenario.step_size), float(scenario.stop_time)
-    # Integer step count; t_k = k*h from the integer k. A stop time that is not a whole number
-    # of steps (beyond 1e-9 relative) gets a shorter last step.
-    ratio = stop / h
-    n_steps = int(round(ratio)) if abs(ratio - round(ratio)) <= 1e-9 * max(1.0, ratio) else int(math.ceil(ratio))
-    if record_every is None:
-        record_every = max(1, int(round(1e-4 / h)))
-    fine_steps = min(n_steps, int(math.ceil(fine_until / h - 1e-9))) if fine_until > 0 else 0
-
-    # Rows: every k < fine_steps, every multiple of record_every from there on, and t = stop.
-    first_coarse = -(-fine_steps // record_every) * record_every
-    n_coarse = max(0, (n_steps - 1 - first_coarse) // record_every + 1) if first_coarse < n_steps else 0
-    n_rows = fine_steps + n_coarse + 1
-    # The last step is shorter only when stop is not a whole number of steps.
-    h_last = h if n_steps * h <= stop * (1 + 1e-12) else stop - (n_steps - 1) * h
-    last_k = n_steps - 1
-
-    plant = load_unit(plant_fmu, "plant")
-    ctrl = load_unit(controller_fmu, "controller")
+    plan = plan_run(scenario, record_every, fine_until)
+    rows = Rows(plan)
+    plant, ctrl = load_unit(plant_fmu, "plant"), load_unit(controller_fmu, "controller")
+    wiring = Wiring(plant, ctrl)
     result = RunResult(
-        name=scenario.name, columns={}, status="ok", message="", step_size=h, stop_time=stop,
-        ordering=ordering, steps_done=0, wall_time=0.0, setup_time=0.0,
-        parameters=effective_parameters(settings, descriptions), record_every=record_every,
+        name=scenario.name, columns={}, status="ok", message="", step_size=plan.step_size,
+        stop_time=plan.stop_time, ordering=ordering, steps_done=0, wall_time=0.0, setup_time=0.0,
+        parameters=effective_parameters(settings, descriptions), record_every=plan.record_every,
         fine_until=fine_until,
     )
-    # --- buffers and value references, built once ---------------------------------------
-    p_out_vr = _vr_array(plant.md, PLANT_OUTPUTS, "plant")
-    c_in_vr = _vr_array(ctrl.md, CONTROLLER_INPUTS, "controller")
-    c_out_vr = _vr_array(ctrl.md, CONTROLLER_OUTPUTS, "controller")
-    p_in_vr = _vr_array(plant.md, [f"U[{i}]" for i in range(1, 4)], "plant")
-    n_p, n_c = len(PLANT_OUTPUTS), len(CONTROLLER_OUTPUTS)
-    pbuf = (c_double * n_p)()
-    cbuf = (c_double * n_c)()
-    pview = np.ctypeslib.as_array(pbuf)
-    cview = np.ctypeslib.as_array(cbuf)
-    # Column-major: each result column is then a contiguous view (no copy at the end).
-    T = np.empty(n_rows)
-    P = np.empty((n_rows, n_p), order="F")
-    C = np.empty((n_rows, n_c), order="F")
-    rec = 0
-
-    log_start = len(_LOG)
-    _ECHO_LOG = echo_log
-    components: dict[str, tuple[FmuUnit, int]] = {}
-    in_error = False
-    prog = _Progress(scenario.name, n_steps, progress)
+    log = FmuLog(echo=echo_log)
+    prog = Progress(scenario.name, plan.n_steps, progress)
     t_setup = _time.perf_counter()
-    k = 0
-    t = 0.0
     try:
-        # --- instantiate, parameters, initialize -------------------------------------------
-        for unit in (plant, ctrl):
-            components[unit.role] = (unit, unit.instantiate(unit.role))
-        for unit in (plant, ctrl):
-            c = components[unit.role][1]
-            _set_parameters(unit, c, settings[unit.role])
-            for call, fn, args in (
-                ("fmi2SetupExperiment", unit.SetupExperiment, (0, 0.0, 0.0, 1, stop)),
-                ("fmi2EnterInitializationMode", unit.EnterInitializationMode, ()),
-                ("fmi2ExitInitializationMode", unit.ExitInitializationMode, ()),
-            ):
-                since = len(_LOG)
-                st = fn(c, *args)
-                if st >= FMI2_DISCARD:
-                    raise FmuFailure(unit.role, call, 0.0, st, _messages_of(unit.role, since))
-        result.setup_time = _time.perf_counter() - t_setup
-
-        cp, cc = components["plant"][1], components["controller"][1]
-        pGet, pSet, pStep = plant.GetReal, plant.SetReal, plant.DoStep
-        cGet, cSet, cStep = ctrl.GetReal, ctrl.SetReal, ctrl.DoStep
-
-        def check(st: int, role: str, call: str) -> None:
-            """Slow path, only when a call returned non-OK: warnings pass, the rest stop."""
-            if st >= FMI2_DISCARD:
-                raise FmuFailure(role, call, t, st, _messages_of(role, log_start))
-
-        t_loop = _time.perf_counter()
-        next_check = prog.check_every
-        jacobi = ordering == "jacobi"
-        if jacobi:  # consistent exchange at t_0, then exchange after each step
-            (st := pGet(cp, p_out_vr, n_p, pbuf)) and check(st, "plant", "fmi2GetReal(q, qd, I)")
-            (st := cSet(cc, c_in_vr, n_p, pbuf)) and check(st, "controller", "fmi2SetReal(q, qd, I)")
-            (st := cGet(cc, c_out_vr, n_c, cbuf)) and check(st, "controller", "fmi2GetReal(U, diagnostics)")
-            (st := pSet(cp, p_in_vr, 3, cbuf)) and check(st, "plant", "fmi2SetReal(U)")
-        for k in range(n_steps):
-            t = k * h
-            step = h if k != last_k else h_last
-            record = k < fine_steps or k % record_every == 0
-            if not jacobi:
-                (st := pGet(cp, p_out_vr, n_p, pbuf)) and check(st, "plant", "fmi2GetReal(q, qd, I)")
-                (st := cSet(cc, c_in_vr, n_p, pbuf)) and check(st, "controller", "fmi2SetReal(q, qd, I)")
-                # U first in c_out_vr: an unrecorded step reads just U[1..3] into cbuf[0:3].
-                (st := cGet(cc, c_out_vr, n_c if record else 3, cbuf)) and check(st, "controller", "fmi2GetReal(U)")
-                (st := pSet(cp, p_in_vr, 3, cbuf)) and check(st, "plant", "fmi2SetReal(U)")
-            if record:
-                T[rec] = t
-                P[rec] = pview
-                C[rec] = cview
-                rec += 1
-            (st := cStep(cc, t, step, 1)) and check(st, "controller", "fmi2DoStep")
-            (st := pStep(cp, t, step, 1)) and check(st, "plant", "fmi2DoStep")
-            result.steps_done = k + 1
-            if jacobi:
-                t = (k + 1) * h if k < n_steps - 1 else stop
-                nxt = k + 1 < fine_steps or (k + 1) % record_every == 0 or k + 1 == n_steps
-                # Read everything first (the controller still holds y(t_k)), then set.
-                (st := pGet(cp, p_out_vr, n_p, pbuf)) and check(st, "plant", "fmi2GetReal(q, qd, I)")
-                (st := cGet(cc, c_out_vr, n_c if nxt else 3, cbuf)) and check(st, "controller", "fmi2GetReal(U)")
-                (st := cSet(cc, c_in_vr, n_p, pbuf)) and check(st, "controller", "fmi2SetReal(q, qd, I)")
-                (st := pSet(cp, p_in_vr, 3, cbuf)) and check(st, "plant", "fmi2SetReal(U)")
-            if k == next_check:
-                next_check += prog.check_every
-                prog.update(k, t)
-        # --- last row at t = stop: one more exchange, no step ----------------------------
-        t = stop
-        if not jacobi:
-            (st := pGet(cp, p_out_vr, n_p, pbuf)) and check(st, "plant", "fmi2GetReal(q, qd, I)")
-            (st := cSet(cc, c_in_vr, n_p, pbuf)) and check(st, "controller", "fmi2SetReal(q, qd, I)")
-            (st := cGet(cc, c_out_vr, n_c, cbuf)) and check(st, "controller", "fmi2GetReal(U, diagnostics)")
-        T[rec], P[rec], C[rec] = stop, pview, cview
-        rec += 1
-        result.wall_time = _time.perf_counter() - t_loop
-        prog.done(f"done, {n_steps} steps in {result.wall_time:.2f} s")
-    except FmuFailure as e:
-        in_error = True
-        result.status = "error"
-        result.failed_unit, result.failed_call, result.failed_time = e.unit, e.call, e.t
-        result.message = (
-            f"{e.unit} FMU failed in {e.call} at t = {e.t:.6g} s (step {k} of {n_steps}, h = {h:g} s); "
-            f"FMU says: {'; '.join(e.fmu_messages) if e.fmu_messages else '(no message logged)'}. "
-            + (f"Rows up to t = {T[rec - 1]:.6g} s are kept." if rec else "There are no rows (it failed before the first).")
-        )
-        if result.setup_time == 0.0:
+        with InstancePair(plant, ctrl, settings, plan.stop_time, log) as pair:
             result.setup_time = _time.perf_counter() - t_setup
-        else:
+            t_loop = _time.perf_counter()
+            end = LOOPS[ordering](pair, wiring, rows, plan, prog)
             result.wall_time = _time.perf_counter() - t_loop
-        prog.done(f"STOPPED at t = {e.t:.6g} s ({e.unit})")
-    finally:
-        _ECHO_LOG = False
-        for role, (unit, c) in components.items():
-            # An instance in the Error state only accepts Get*, Reset and FreeInstance.
-            if not in_error:
-                unit.Terminate(c)
-            unit.FreeInstance(c)
-        result.log = _LOG[log_start:]
-        del _LOG[log_start:]
-
-    cols = {"time": T[:rec]}
-    for j, name in enumerate(PLANT_COLUMNS):
-        cols[name] = P[:rec, j]
-    for j, name in enumerate(CONTROLLER_COLUMNS):
-        cols[name] = C[:rec, j]
-    result.columns = {name: cols[name] for name in GOLDEN_ORDER}
+            pair.failed_unit = end.failure.unit if end.failure else None
+    except FmuFailure as setup_failure:  # instantiation, parameters or initialization
+        result.setup_time = _time.perf_counter() - t_setup
+        end = LoopEnd(0, 0, setup_failure)
+    result.steps_done = end.steps_done
+    result.columns = rows.columns(end.rows)
+    result.log = log.records
+    if end.failure is None:
+        prog.done(f"done, {plan.n_steps} steps in {result.wall_time:.2f} s")
+    else:
+        f = end.failure
+        result.status = "error"
+        result.failed_unit, result.failed_call, result.failed_time = f.unit, f.call, f.t
+        result.message = failure_report(f, plan, end.steps_done, float(rows.time[end.rows - 1]) if end.rows else None)
+        prog.done(f"STOPPED at t = {f.t:.6g} s ({f.unit})")
     return result
 
-
-def _existing(path: str | Path, role: str) -> Path:
-    p = Path(path)
-    if not p.is_file():
-        raise FileNotFoundError(
-            f"{role} FMU not found at {p}. Build the FMUs first: run `cargo fmu` in the repository "
-            f"root (writes target/fmu/fmu_plant.fmu and target/fmu/fmu_controller.fmu), or pass --fmu-dir."
-        )
-    return p

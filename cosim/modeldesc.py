@@ -111,15 +111,35 @@ def parse_model_description(xml_bytes: bytes) -> ModelDescription:
     return md
 
 
+class FmuFileError(ValueError):
+    """An FMU file that cannot be used: not a zip, no readable description, no loadable binary."""
+
+
 def read_model_description(path: str | Path) -> ModelDescription:
-    """Read from an ``.fmu`` (zip), an extracted FMU directory, or a bare ``.xml`` file."""
+    """Read from an ``.fmu`` (zip), an extracted FMU directory, or a bare ``.xml`` file.
+
+    FileNotFoundError if there is no such file; FmuFileError naming the file and what is wrong
+    with it if it cannot be read as one of those."""
     path = Path(path)
-    if path.is_dir():
-        return parse_model_description((path / "modelDescription.xml").read_bytes())
-    if path.suffix.lower() == ".xml":
-        return parse_model_description(path.read_bytes())
-    with zipfile.ZipFile(path) as zf:
-        return parse_model_description(zf.read("modelDescription.xml"))
+    try:
+        if path.is_dir():
+            return parse_model_description((path / "modelDescription.xml").read_bytes())
+        if path.suffix.lower() == ".xml":
+            return parse_model_description(path.read_bytes())
+        with zipfile.ZipFile(path) as zf:
+            return parse_model_description(zf.read("modelDescription.xml"))
+    except FileNotFoundError:
+        if path.is_dir():
+            raise FmuFileError(f"{path} is a folder without modelDescription.xml") from None
+        raise
+    except zipfile.BadZipFile:
+        raise FmuFileError(f"{path} is not an FMU: not a zip archive") from None
+    except KeyError:
+        raise FmuFileError(f"{path} is not an FMU: the archive holds no modelDescription.xml") from None
+    except ET.ParseError as e:
+        raise FmuFileError(f"{path}: modelDescription.xml is not well-formed XML ({e})") from None
+    except (ValueError, OSError) as e:
+        raise FmuFileError(f"{path}: cannot read its model description: {e}") from None
 
 
 def split_indexed(name: str) -> tuple[str, int | None]:

@@ -30,14 +30,13 @@ Output: one JSON object on the last line: ``{"times": [...], "steps": n, "q_end"
 from __future__ import annotations
 
 import argparse
-import ctypes
 import json
 import math
 import sys
 import sysconfig
 import time
 import traceback
-from ctypes import c_double, c_uint
+from ctypes import c_double
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -85,29 +84,23 @@ def driver(plant: Path, controller: Path, stop_time: float, recording: bool):
 
 def bare(plant: Path, controller: Path, stop_time: float):
     """The six calls of a Gauss-Seidel step, straight on the ctypes functions the driver binds."""
-    from cosim.driver import load_unit
+    from cosim.fmu import FmuLog, load_unit
 
     p_unit, c_unit = load_unit(plant, "plant"), load_unit(controller, "controller")
     n = _steps(stop_time)
     h = 1e-4
-
-    def vrs(unit, names):
-        return (c_uint * len(names))(*(unit.md.variables[x].value_reference for x in names))
-
-    p_out, c_in = vrs(p_unit, MEASURED), vrs(c_unit, MEASURED)
-    c_u, p_u = vrs(c_unit, U_NAMES), vrs(p_unit, U_NAMES)
+    p_out, c_in = p_unit.value_references(MEASURED), c_unit.value_references(MEASURED)
+    c_u, p_u = c_unit.value_references(U_NAMES), p_unit.value_references(U_NAMES)
     buf9, buf3 = (c_double * 9)(), (c_double * 3)()
 
     def once():
-        comps = []
+        log = FmuLog()
+        instances = []
         for unit in (p_unit, c_unit):
-            c = unit.instantiate(unit.role)
-            comps.append(c)
-            for st in (unit.SetupExperiment(c, 0, 0.0, 0.0, 1, stop_time), unit.EnterInitializationMode(c),
-                       unit.ExitInitializationMode(c)):
-                if st > 1:
-                    raise RuntimeError(f"{unit.role}: initialization failed ({st})")
-        cp, cc = comps
+            inst = unit.instantiate(unit.role, log)
+            instances.append(inst)
+            inst.initialize(stop_time)
+        cp, cc = (inst.handle for inst in instances)
         pGet, pSet, pStep = p_unit.GetReal, p_unit.SetReal, p_unit.DoStep
         cGet, cSet, cStep = c_unit.GetReal, c_unit.SetReal, c_unit.DoStep
         t0 = time.perf_counter()
@@ -122,9 +115,8 @@ def bare(plant: Path, controller: Path, stop_time: float):
         pGet(cp, p_out, 9, buf9)
         wall = time.perf_counter() - t0
         q_end = list(buf9[:3])
-        for unit, c in ((p_unit, cp), (c_unit, cc)):
-            unit.Terminate(c)
-            unit.FreeInstance(c)
+        for inst in instances:
+            inst.free(terminate=True)
         if not all(math.isfinite(v) for v in q_end):
             raise RuntimeError("the bare loop produced a non-finite q")
         return wall, q_end

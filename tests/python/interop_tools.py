@@ -621,19 +621,18 @@ def run_reference_jacobi(plant_fmu: str | Path, controller_fmu: str | Path, stop
     which makes it the like-for-like reference for fmpy.ssp."""
     import ctypes
 
-    from cosim.driver import CONTROLLER_INPUTS, PLANT_OUTPUTS, load_unit
+    from cosim.driver import CONTROLLER_INPUTS, PLANT_OUTPUTS
+    from cosim.fmu import FmuLog, load_unit
 
     plant, ctrl = load_unit(plant_fmu, "plant"), load_unit(controller_fmu, "controller")
-    c_double, c_uint = ctypes.c_double, ctypes.c_uint
-
-    def vrs(unit, names):
-        return (c_uint * len(names))(*(unit.md.variables[n].value_reference for n in names))
-
-    p_out, c_in = vrs(plant, PLANT_OUTPUTS), vrs(ctrl, CONTROLLER_INPUTS)
-    c_out = vrs(ctrl, [f"U[{i}]" for i in JOINTS] + [f"xi[{i}]" for i in JOINTS])
-    p_in = vrs(plant, [f"U[{i}]" for i in JOINTS])
+    c_double = ctypes.c_double
+    p_out, c_in = plant.value_references(PLANT_OUTPUTS), ctrl.value_references(CONTROLLER_INPUTS)
+    c_out = ctrl.value_references([f"U[{i}]" for i in JOINTS] + [f"xi[{i}]" for i in JOINTS])
+    p_in = plant.value_references([f"U[{i}]" for i in JOINTS])
     pbuf, cbuf = (c_double * 9)(), (c_double * 6)()
-    cp, cc = plant.instantiate("plant"), ctrl.instantiate("controller")
+    log = FmuLog()
+    instances = (plant.instantiate("plant", log), ctrl.instantiate("controller", log))
+    cp, cc = (inst.handle for inst in instances)
     rows: list[tuple] = []
     ok, msg = True, ""
     t0 = _time.perf_counter()
@@ -671,8 +670,8 @@ def run_reference_jacobi(plant_fmu: str | Path, controller_fmu: str | Path, stop
     except RuntimeError as e:
         ok, msg = False, str(e)
     finally:
-        for unit, c in ((plant, cp), (ctrl, cc)):
-            unit.FreeInstance(c)
+        for inst in instances:
+            inst.free(terminate=False)
     wall = _time.perf_counter() - t0
     data = np.asarray(rows)
     names = ["time", *(f"{c}{i}" for c in ("q", "qdot", "I") for i in JOINTS), "U1", "U2", "U3", "xi1", "xi2", "xi3"]
