@@ -75,6 +75,16 @@ def _as_float(key: str, value: Any) -> float:
     return x
 
 
+def _name_problem(name: str) -> str | None:
+    """Why ``name`` cannot name a run (it becomes a folder and file name), or None."""
+    if not name.strip():
+        return "name: must not be empty"
+    if name in (".", "..") or any(c in name for c in '/\\\0') or name != name.strip():
+        return (f"name: {name!r} cannot be a folder name (no '/', '\\', leading or trailing spaces, "
+                f"'.' or '..')")
+    return None
+
+
 def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario:
     """Build a :class:`Scenario` from parsed TOML, refusing unknown keys and sections."""
     problems: list[str] = []
@@ -91,6 +101,8 @@ def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario
                     setattr(sc, key, _as_float(key, value))
                 elif not isinstance(value, str):
                     problems.append(f"{key}: expected a string, got {value!r}")
+                elif key == "name" and _name_problem(value):
+                    problems.append(_name_problem(value))
                 else:
                     setattr(sc, key, value)
             except ScenarioError as e:
@@ -118,6 +130,12 @@ def load_scenario(path: str | Path) -> Scenario:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ScenarioError(f"scenario file {path} not found") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"scenario file {path} is a folder, not a TOML file") from None
+    except OSError as e:
+        raise ScenarioError(f"scenario file {path} cannot be read: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"scenario file {path} is not UTF-8 text ({e.reason} at byte {e.start})") from None
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(f"scenario file {path} is not valid TOML: {e}") from None
     return scenario_from_dict(data, source=str(path))
@@ -153,6 +171,8 @@ def apply_set(scenario: Scenario, assignment: str) -> Scenario:
     sc = copy.deepcopy(scenario)
     if key in TOP_LEVEL:
         if TOP_LEVEL[key] is str:
+            if key == "name" and _name_problem(text):
+                raise ScenarioError(f"--set {assignment!r}: {_name_problem(text)}")
             setattr(sc, key, text)
         else:
             setattr(sc, key, _as_float(f"--set {key}", _parse_value(text)))

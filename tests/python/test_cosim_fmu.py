@@ -201,7 +201,7 @@ def test_jacobi_runs_case1_to_completion(fmus, case1):
 
 def test_outputs_written_from_session_runs(case1, case2, tmp_path):
     """What `python -m cosim run --case all` writes, from the runs above (no re-run)."""
-    from cosim.__main__ import write_case_outputs
+    from cosim.outputs import write_case_outputs
 
     cases = []
     for r in (case1, case2):
