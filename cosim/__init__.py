@@ -5,8 +5,7 @@ Modules: ``driver`` (the closed loop: one run, parameters in, trajectory or fail
 recorded rows), ``probe`` (ask the FMUs whether a scenario can start), ``scenario`` (scenario
 files, parameter checks), ``claims`` (the paper's claims, computed from recorded data),
 ``figures`` (Figs. 3-9), ``results`` (CSV I/O), ``outputs`` (the files of one run), ``ssp``
-(the closed loop as an SSP archive), ``cli`` (the command line), ``mockfmu`` (stand-in FMUs
-for tests and the per-call floor).
+(the closed loop as an SSP archive), ``cli`` (the command line).
 Command line: ``python -m cosim run --case all --out out/``.
 """
 

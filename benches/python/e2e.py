@@ -10,7 +10,7 @@ Rows (each times only the stepping loop, set-up excluded, like the compiled rows
 ``fmpy-driver-recording``  the same with the driver's default recording (every step at 1e-4)
 ``fmpy-bare``              the bare loop of the driver's six ctypes calls per step on the same FMUs
                            (no status checks, no bookkeeping)
-``fmpy-floor-driver``      the driver on do-nothing mock FMUs (``cosim.mockfmu``, "trivial"): the
+``fmpy-floor-driver``      the driver on do-nothing mock FMUs (``tests/python/mocks``, "trivial"): the
                            per-step floor of the driver
 ``fmpy-floor-bare``        the bare loop on the do-nothing mocks: fmpy/ctypes' own per-call floor
 ``pythonfmu-fmpy``         the bare loop with the pythonfmu controller (``--controller``) and our plant
@@ -180,7 +180,9 @@ def interop(master: str, plant: Path, controller: Path, stop_time: float):
 
 
 def build_mocks(out: Path) -> dict:
-    from cosim.mockfmu import build_mock_fmus
+    """The mock FMUs of tests/python/mocks: "trivial" (the floor rows) and "model" (MODEL.md in C)."""
+    sys.path.insert(0, str(REPO / "tests" / "python"))
+    from mocks import build_mock_fmus
 
     trivial = build_mock_fmus(out / "trivial", "trivial")
     model = build_mock_fmus(out / "model", "model")

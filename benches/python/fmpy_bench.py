@@ -6,7 +6,7 @@ on do-nothing mock FMUs (the floor: what the same loop of ctypes calls costs wit
 
 The runs are interleaved: each round runs every scenario once, then the floor once, so a slow
 period of a shared machine hits all of them alike. Set-up (instantiation, initialization) is
-excluded: the stepping loop only. The floor FMUs are the "trivial" mocks of cosim.mockfmu
+excluded: the stepping loop only. The floor FMUs are the "trivial" mocks of tests/python/mocks
 (built with gcc into a temporary folder) unless ``--floor-fmu-dir`` names a folder holding
 ``mock_plant.fmu`` and ``mock_controller.fmu``. Exit status: 0, 1 when a run stopped, 2 for bad
 input (as ``python -m cosim``).
@@ -22,6 +22,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "tests" / "python"))
 
 from cosim.cli import (EXIT_BAD_INPUT, EXIT_FMU_STOPPED, EXIT_OK, add_scenario_options,  # noqa: E402
                        checked_scenarios, positive_int)
@@ -37,7 +38,7 @@ def floor_fmus(folder: Path | None, tmp: str) -> tuple[Path, Path]:
         if missing:
             raise FileNotFoundError(f"floor FMU(s) not found: {', '.join(missing)}")
         return plant, ctrl
-    from cosim.mockfmu import build_mock_fmus
+    from mocks import build_mock_fmus
 
     return build_mock_fmus(tmp, "trivial")
 

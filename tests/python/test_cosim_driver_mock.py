@@ -1,6 +1,6 @@
 """The driver's loop, orderings, time handling, recording and failure reporting, against mock
 FMUs with INTERFACE.md's variable names and dynamics whose closed loop is known exactly
-(cosim/mockfmu.py: plant q' = U, controller U = -k1 q). Needs gcc, not the Rust FMUs."""
+(tests/python/mocks, "trivial": plant q' = U, controller U = -k1 q). Needs gcc, not the Rust FMUs."""
 
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ K1 = 3.0
 
 @pytest.fixture(scope="module")
 def mocks(tmp_path_factory):
-    from cosim.mockfmu import build_mock_fmus
+    from mocks import build_mock_fmus
 
     return build_mock_fmus(tmp_path_factory.mktemp("mock"))
 

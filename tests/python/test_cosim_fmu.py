@@ -4,7 +4,7 @@ controller's constraint message, and the Jacobi ordering.
 
 Every test runs twice: on the Rust FMUs (``[rust]``; skipped/failed by conftest.py's rules while
 they are not built) and on ``[c-model]``, MODEL.md written in C behind the same interface
-(cosim/mock_model.c, built with gcc), which checks the master and these tests themselves
+(tests/python/mocks, built with gcc), which checks the master and these tests themselves
 independently of the Rust side. Each full run is made once per session and shared by the
 tests; a case-1 run is 100 000 steps, case 2 250 000.
 """
@@ -60,7 +60,7 @@ def fmus(request, tmp_path_factory) -> tuple[Path, Path]:
         return request.getfixturevalue("plant_fmu"), request.getfixturevalue("controller_fmu")
     if shutil.which("gcc") is None and shutil.which("cc") is None:
         pytest.skip("no C compiler for the C model")
-    from cosim.mockfmu import build_mock_fmus
+    from mocks import build_mock_fmus
 
     return build_mock_fmus(tmp_path_factory.mktemp("c_model"), "model")
 

@@ -1,7 +1,7 @@
 """Scenario files and --set: expansion, and refusal of unknown names / wrong types before any
-FMU is instantiated. Runs without the real FMUs (a small modelDescription fixture with the
-variable names of INTERFACE.md); the same checks run against the real FMUs' descriptions when
-they have been built."""
+FMU is instantiated. Runs without the real FMUs (the mock FMUs' descriptions, tests/python/mocks);
+the same checks run against the committed descriptions and against the built FMUs' when they
+have been built."""
 
 from __future__ import annotations
 
@@ -15,12 +15,12 @@ REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO))
 
 from cosim import driver  # noqa: E402
-from cosim.mockfmu import model_description_xml  # noqa: E402
 from cosim.modeldesc import read_model_description  # noqa: E402
 from cosim.scenario import (  # noqa: E402
     Scenario, ScenarioError, apply_set, builtin_scenario, load_scenario, resolve, scenario_from_dict,
     scenario_to_toml,
 )
+from mocks import mock_model_description  # noqa: E402
 
 FMU_DIR = Path(os.environ.get("FMU_DIR", REPO / "target" / "fmu"))
 REAL = {"plant": FMU_DIR / "fmu_plant.fmu", "controller": FMU_DIR / "fmu_controller.fmu"}
@@ -30,12 +30,12 @@ COMMITTED = {"plant": REPO / "fmu_plant" / "modelDescription.xml",
 
 @pytest.fixture(scope="module")
 def fake_descriptions(tmp_path_factory):
-    """modelDescription.xml files with INTERFACE.md's variables (plus an Integer parameter)."""
+    """The mock FMUs' modelDescription.xml files (generated from the committed descriptions)."""
     d = tmp_path_factory.mktemp("md")
     out = {}
     for unit in ("plant", "controller"):
         p = d / f"{unit}_modelDescription.xml"
-        p.write_text(model_description_xml(unit))
+        p.write_text(mock_model_description(unit))
         out[unit] = read_model_description(p)
     return out
 
@@ -140,7 +140,8 @@ def test_wrong_type_refused(descriptions, assignment, must_contain):
 
 
 def test_integer_parameter_type(fake_descriptions):
-    # the fixture's controller has an Integer parameter: 2 is accepted, 2.0 and true are not
+    # the controller has an Integer parameter: the descriptions check its type only (2 passes;
+    # its range is the FMU's to enforce), 2.0 and true are refused
     sc = builtin_scenario("case1")
     assert _names(resolve(apply_set(sc, "controller.adaptation_method=2"), fake_descriptions), "controller") == {
         "adaptation_method": 2}
@@ -196,7 +197,7 @@ def test_refused_before_any_instantiation(tmp_path, monkeypatch, fake_descriptio
     for unit in ("plant", "controller"):
         p = tmp_path / f"{unit}.fmu"
         with zipfile.ZipFile(p, "w") as zf:  # no binary at all: loading would fail loudly
-            zf.writestr("modelDescription.xml", model_description_xml(unit))
+            zf.writestr("modelDescription.xml", mock_model_description(unit))
         fmus[unit] = p
 
     def forbidden(*a, **k):
