@@ -307,9 +307,10 @@ def gauss_seidel_loop(pair: InstancePair, wiring: Wiring, rows: Rows, plan: Sche
     fine, every = plan.fine_steps, plan.record_every
     on_status = pair.on_status
     next_check = progress.check_every
-    rec = done = 0
+    rec = k = 0
     t = 0.0
     try:
+        # A failure in iteration k leaves k steps done (the plant's DoStep is its last call).
         for k in range(n_steps):
             t = k * h
             record = k < fine or k % every == 0
@@ -332,11 +333,11 @@ def gauss_seidel_loop(pair: InstancePair, wiring: Wiring, rows: Rows, plan: Sche
                 on_status(st, "controller", DO_STEP, t)
             if st := p_step(cp, t, step, 1):
                 on_status(st, "plant", DO_STEP, t)
-            done = k + 1
             if k == next_check:
                 next_check += progress.check_every
                 progress.update(k, t)
         # The last row, at t = stop: one more exchange, no step.
+        k = n_steps
         t = plan.stop_time
         if st := p_get(cp, p_out, n_p, pbuf):
             on_status(st, "plant", GET_MEASURED, t)
@@ -347,8 +348,8 @@ def gauss_seidel_loop(pair: InstancePair, wiring: Wiring, rows: Rows, plan: Sche
         T[rec], P[rec], C[rec] = t, pview, cview
         rec += 1
     except FmuFailure as failure:
-        return LoopEnd(done, rec, failure)
-    return LoopEnd(done, rec, None)
+        return LoopEnd(k, rec, failure)
+    return LoopEnd(n_steps, rec, None)
 
 
 def jacobi_loop(pair: InstancePair, wiring: Wiring, rows: Rows, plan: Schedule, progress: Progress) -> LoopEnd:
