@@ -24,7 +24,8 @@ from .driver import ORDERINGS, plan_run, read_descriptions, run
 from .modeldesc import FmuFileError
 from .outputs import write_case_outputs
 from .probe import check_with_fmus
-from .scenario import BUILTIN_CASES, Scenario, ScenarioError, apply_set, builtin_scenario, load_scenario, resolve
+from .scenario import (BUILTIN_CASES, Scenario, ScenarioError, apply_set, builtin_scenario, load_scenario, resolve,
+                       with_default_experiment)
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_FMU_DIR = REPO_ROOT / "target" / "fmu"
@@ -119,11 +120,12 @@ def scenarios_from_args(args: argparse.Namespace) -> list[Scenario]:
 
 
 def checked_scenarios(args: argparse.Namespace) -> tuple[Path, Path, list[Scenario]]:
-    """FMU paths and scenarios, every scenario checked against the descriptions (names, types)
-    and its schedule planned (its rows fit in memory)."""
+    """FMU paths and scenarios, every scenario checked against the descriptions (names, types),
+    given the FMUs' default experiment where it sets none, and its schedule planned (its rows
+    fit in memory)."""
     plant, ctrl = fmu_paths(args.fmu_dir)
-    scenarios = scenarios_from_args(args)
     descriptions = read_descriptions(plant, ctrl)
+    scenarios = [with_default_experiment(sc, descriptions) for sc in scenarios_from_args(args)]
     for sc in scenarios:
         resolve(sc, descriptions)
         plan_run(sc, getattr(args, "record_every", None))

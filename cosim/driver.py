@@ -55,7 +55,7 @@ import numpy as np
 from .fmu import (FMI2_DISCARD, FmuFailure, FmuInstance, FmuLog, FmuUnit, LogRecord, existing_fmu,  # noqa: F401
                   load_unit)
 from .modeldesc import ModelDescription, ScalarVariable, read_model_description
-from .scenario import Scenario, ScenarioError, Value, effective_parameters, resolve
+from .scenario import Scenario, ScenarioError, Value, effective_parameters, resolve, with_default_experiment
 from .schedule import Schedule
 
 N_JOINTS = 3
@@ -162,8 +162,9 @@ class Wiring:
 
 
 def plan_run(scenario: Scenario, record_every: int | None = None, fine_until: float = 0.1) -> Schedule:
-    """The run's schedule; ScenarioError if its rows would not fit in memory (they are
-    preallocated: more than half of this machine's memory is refused)."""
+    """The run's schedule (``scenario`` with its stop time and step size given); ScenarioError if
+    its rows would not fit in memory (they are preallocated: more than half of this machine's
+    memory is refused)."""
     try:
         plan = Schedule.plan(scenario.step_size, scenario.stop_time, record_every, fine_until)
     except ValueError as e:
@@ -445,7 +446,8 @@ def run(
     """Run one scenario through the closed loop and return what was recorded.
 
     The scenario is checked against both model descriptions (read from the .fmu zips) before
-    anything is extracted or instantiated; a bad one raises :class:`~cosim.scenario.ScenarioError`.
+    anything is extracted or instantiated (a stop time or step size it leaves open is the FMUs'
+    DefaultExperiment's); a bad one raises :class:`~cosim.scenario.ScenarioError`.
     A failing FMU call does not raise: the result has ``status == "error"``, the failing unit,
     call and time, the FMU's log message, and every row recorded up to the failure. The FMU
     log of the run (``result.log``) holds this run's messages only.
@@ -453,6 +455,7 @@ def run(
     if ordering not in ORDERINGS:
         raise ValueError(f"ordering must be one of {ORDERINGS}, got {ordering!r}")
     descriptions = read_descriptions(plant_fmu, controller_fmu)
+    scenario = with_default_experiment(scenario, descriptions)
     settings = resolve(scenario, descriptions)
     plan = plan_run(scenario, record_every, fine_until)
     rows = Rows(plan)

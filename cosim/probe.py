@@ -19,7 +19,7 @@ from pathlib import Path
 from .driver import CONTROLLER_INPUTS, PLANT_INPUTS, PLANT_OUTPUTS, InstancePair, read_descriptions
 from .fmu import FmuFailure, FmuLog, LogRecord, load_unit
 from .modeldesc import ModelDescription
-from .scenario import Scenario, resolve
+from .scenario import Scenario, resolve, with_default_experiment
 
 
 @dataclass
@@ -55,6 +55,7 @@ def check_with_fmus(plant_fmu: str | Path, controller_fmu: str | Path, scenario:
     (nothing is instantiated then); an FMU's refusal is returned in ``FmuCheck.failure``.
     """
     descriptions = read_descriptions(plant_fmu, controller_fmu)
+    scenario = with_default_experiment(scenario, descriptions)
     settings = resolve(scenario, descriptions)
     plant, ctrl = load_unit(plant_fmu, "plant"), load_unit(controller_fmu, "controller")
     check = FmuCheck(scenario.name, None)

@@ -52,12 +52,13 @@ class ScenarioError(ValueError):
 @dataclass
 class Scenario:
     """What one run needs besides the FMUs. ``plant``/``controller`` hold entries as written
-    (arrays not yet expanded), in order: a later entry overrides an earlier one."""
+    (arrays not yet expanded), in order: a later entry overrides an earlier one. A stop time or
+    step size that is None is the FMUs' (their DefaultExperiment, :func:`with_default_experiment`)."""
 
     name: str = "scenario"
     description: str = ""
-    stop_time: float = 10.0
-    step_size: float = 1e-4
+    stop_time: float | None = None
+    step_size: float | None = None
     plant: dict[str, Value] = field(default_factory=dict)
     controller: dict[str, Value] = field(default_factory=dict)
     source: str = "<defaults>"
@@ -83,6 +84,10 @@ def _name_problem(name: str) -> str | None:
         return (f"name: {name!r} cannot be a folder name (no '/', '\\', leading or trailing spaces, "
                 f"'.' or '..')")
     return None
+
+
+def _step_exceeds_stop(sc: Scenario) -> bool:
+    return sc.step_size is not None and sc.stop_time is not None and sc.step_size > sc.stop_time
 
 
 def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario:
@@ -116,7 +121,7 @@ def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario
             )
     if "name" not in data and source not in ("<dict>", "<defaults>"):
         sc.name = Path(source).stem
-    if sc.step_size > sc.stop_time:
+    if _step_exceeds_stop(sc):
         problems.append(f"step_size {sc.step_size} is larger than stop_time {sc.stop_time}")
     if problems:
         raise ScenarioError(f"scenario {source}:\n  " + "\n  ".join(problems))
@@ -176,7 +181,7 @@ def apply_set(scenario: Scenario, assignment: str) -> Scenario:
             setattr(sc, key, text)
         else:
             setattr(sc, key, _as_float(f"--set {key}", _parse_value(text)))
-        if sc.step_size > sc.stop_time:
+        if _step_exceeds_stop(sc):
             raise ScenarioError(f"--set {assignment}: step_size {sc.step_size} > stop_time {sc.stop_time}")
         return sc
     unit, dot, name = key.partition(".")
@@ -293,6 +298,28 @@ def resolve(
     return out
 
 
+def with_default_experiment(scenario: Scenario, descriptions: dict[str, ModelDescription]) -> Scenario:
+    """``scenario`` with a stop time and step size: its own, or else the FMUs' DefaultExperiment
+    (the two FMUs must agree). ScenarioError if neither gives one."""
+    sc = copy.copy(scenario)
+    for key, attribute, xml in (("stop_time", "default_stop", "stopTime"), ("step_size", "default_step", "stepSize")):
+        if getattr(sc, key) is not None:
+            continue
+        declared = {unit: getattr(md, attribute) for unit, md in descriptions.items() if getattr(md, attribute)}
+        if not declared:
+            raise ScenarioError(f"scenario {sc.name!r} ({sc.source}) has no {key}, and neither FMU declares a "
+                                f"DefaultExperiment {xml}: set {key}")
+        if len(set(declared.values())) > 1:
+            raise ScenarioError(f"scenario {sc.name!r} ({sc.source}) has no {key}, and the FMUs' DefaultExperiment "
+                                f"{xml} differ (" + ", ".join(f"{u} {v:g}" for u, v in declared.items())
+                                + f"): set {key}")
+        setattr(sc, key, next(iter(declared.values())))
+    if _step_exceeds_stop(sc):
+        raise ScenarioError(f"scenario {sc.name!r} ({sc.source}): step_size {sc.step_size:g} s is larger than "
+                            f"stop_time {sc.stop_time:g} s")
+    return sc
+
+
 def effective_parameters(
     resolved: dict[str, list[tuple[ScalarVariable, Value]]], descriptions: dict[str, ModelDescription]
 ) -> dict[str, dict[str, Value]]:
@@ -320,12 +347,8 @@ def scenario_to_toml(sc: Scenario) -> str:
     def key(k: str) -> str:
         return k if k.replace("_", "").isalnum() else f'"{k}"'
 
-    lines = [
-        f"name = {json.dumps(sc.name)}",
-        f"description = {json.dumps(sc.description)}",
-        f"stop_time = {sc.stop_time!r}",
-        f"step_size = {sc.step_size!r}",
-    ]
+    lines = [f"name = {json.dumps(sc.name)}", f"description = {json.dumps(sc.description)}"]
+    lines += [f"{key} = {getattr(sc, key)!r}" for key in ("stop_time", "step_size") if getattr(sc, key) is not None]
     for unit in UNITS:
         lines.append(f"\n[{unit}]")
         lines += [f"{key(k)} = {fmt(v)}" for k, v in sc.section(unit).items()]

@@ -33,7 +33,7 @@ from xml.sax.saxutils import quoteattr
 
 from .modeldesc import ModelDescription, read_model_description
 from .scenario import (Scenario, ScenarioError, apply_set, builtin_scenario, effective_parameters, load_scenario,
-                       resolve)
+                       resolve, with_default_experiment)
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_FMU_DIR = REPO_ROOT / "target" / "fmu"
@@ -71,6 +71,7 @@ def _connector_xml(name: str, kind: str, type_name: str) -> str:
 
 def system_structure(scenario: Scenario, descriptions: dict[str, ModelDescription]) -> str:
     """The SystemStructure.ssd text for ``scenario`` (checked against the descriptions)."""
+    scenario = with_default_experiment(scenario, descriptions)
     params = effective_parameters(resolve(scenario, descriptions), descriptions)
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -169,6 +170,8 @@ def main(argv: list[str] | None = None) -> int:
         out = args.out or (DEFAULT_OUT if sc.name == "case1" and not args.set
                            else DEFAULT_OUT.with_name(f"closed_loop_{sc.name}.ssp"))
         path = build_ssp(args.fmu_dir, out, sc)
+        sc = with_default_experiment(sc, {comp: read_model_description(args.fmu_dir / f"{ident}.fmu")
+                                          for comp, ident in COMPONENTS.items()})
     except (ScenarioError, FileNotFoundError) as e:
         print(f"cosim.ssp: {e}", file=sys.stderr)
         return 2

@@ -18,7 +18,7 @@ from cosim import driver  # noqa: E402
 from cosim.modeldesc import read_model_description  # noqa: E402
 from cosim.scenario import (  # noqa: E402
     Scenario, ScenarioError, apply_set, builtin_scenario, load_scenario, resolve, scenario_from_dict,
-    scenario_to_toml,
+    scenario_to_toml, with_default_experiment,
 )
 from mocks import mock_model_description  # noqa: E402
 
@@ -208,3 +208,30 @@ def test_refused_before_any_instantiation(tmp_path, monkeypatch, fake_descriptio
     sc = apply_set(Scenario(name="bad", stop_time=1.0), "controller.k1[7]=3")
     with pytest.raises(ScenarioError, match=r"k1\[7\]"):
         driver.run(fmus["plant"], fmus["controller"], sc, progress=False)
+
+
+def test_experiment_defaults_are_the_fmus(descriptions):
+    """A scenario without stop_time/step_size runs the FMUs' DefaultExperiment."""
+    import xml.etree.ElementTree as ET
+
+    sc = scenario_from_dict({"plant": {"m2": 2.0}})
+    assert (sc.stop_time, sc.step_size) == (None, None)
+    filled = with_default_experiment(sc, descriptions)
+    de = ET.parse(COMMITTED["plant"]).getroot().find("DefaultExperiment")
+    assert (filled.stop_time, filled.step_size) == (float(de.get("stopTime")), float(de.get("stepSize")))
+    assert with_default_experiment(apply_set(sc, "stop_time=2"), descriptions).stop_time == 2.0
+    assert "stop_time" not in scenario_to_toml(sc)  # written back as given: still the FMUs'
+
+
+def test_experiment_defaults_refused_when_missing_or_disagreeing(fake_descriptions):
+    import dataclasses
+
+    sc = scenario_from_dict({})
+    other = dict(fake_descriptions, controller=dataclasses.replace(fake_descriptions["controller"], default_stop=5.0))
+    with pytest.raises(ScenarioError, match="DefaultExperiment stopTime differ .*plant 10, controller 5.*set stop_time"):
+        with_default_experiment(sc, other)
+    none = {u: dataclasses.replace(md, default_step=None) for u, md in fake_descriptions.items()}
+    with pytest.raises(ScenarioError, match="neither FMU declares a DefaultExperiment stepSize: set step_size"):
+        with_default_experiment(sc, none)
+    with pytest.raises(ScenarioError, match="step_size 0.0001 s is larger than stop_time 1e-05 s"):
+        with_default_experiment(apply_set(sc, "stop_time=1e-5"), fake_descriptions)
