@@ -181,7 +181,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     print()
     print(md)
     print(f"Outputs written under {out.resolve()}/: " + ", ".join(f"{c.name}/" for c in case_claims)
-          + " (figures *.png, <case>.csv every {:g} s, scenario.toml, fmu_log.txt), claims.md, claims.json"
+          + " (figures *.png, <case>.csv every {:g} s, scenario.toml, fmu_log.txt if the FMUs logged), claims.md, claims.json"
           .format(args.csv_interval))
     return EXIT_FMU_STOPPED if failed else EXIT_OK
 

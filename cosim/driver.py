@@ -52,8 +52,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .fmu import (FMI2_DISCARD, FmuFailure, FmuInstance, FmuLog, FmuUnit, LogRecord, existing_fmu,  # noqa: F401
-                  load_unit)
+from .fmu import FMI2_DISCARD, FmuFailure, FmuInstance, FmuLog, FmuUnit, LogRecord, existing_fmu, load_unit
 from .modeldesc import ModelDescription, ScalarVariable, read_model_description
 from .scenario import Scenario, ScenarioError, Value, effective_parameters, resolve, with_default_experiment
 from .schedule import Schedule
@@ -232,8 +231,9 @@ class InstancePair:
             for role in UNITS:
                 self.instances[role].set_values(self.settings[role])
                 self.instances[role].initialize(self.stop_time)
-        except FmuFailure as e:
-            self.failed_unit = e.unit
+        except BaseException as e:  # an interrupt too: nothing instantiated is left behind
+            if isinstance(e, FmuFailure):
+                self.failed_unit = e.unit
             self.close()
             raise
         return self
