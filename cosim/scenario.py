@@ -52,12 +52,13 @@ class ScenarioError(ValueError):
 @dataclass
 class Scenario:
     """What one run needs besides the FMUs. ``plant``/``controller`` hold entries as written
-    (arrays not yet expanded), in order: a later entry overrides an earlier one."""
+    (arrays not yet expanded), in order: a later entry overrides an earlier one. A stop time or
+    step size that is None is the FMUs' (their DefaultExperiment, :func:`with_default_experiment`)."""
 
     name: str = "scenario"
     description: str = ""
-    stop_time: float = 10.0
-    step_size: float = 1e-4
+    stop_time: float | None = None
+    step_size: float | None = None
     plant: dict[str, Value] = field(default_factory=dict)
     controller: dict[str, Value] = field(default_factory=dict)
     source: str = "<defaults>"
@@ -73,6 +74,20 @@ def _as_float(key: str, value: Any) -> float:
     if not math.isfinite(x) or x <= 0.0:
         raise ScenarioError(f"{key}: must be a finite number > 0, got {value!r}")
     return x
+
+
+def _name_problem(name: str) -> str | None:
+    """Why ``name`` cannot name a run (it becomes a folder and file name), or None."""
+    if not name.strip():
+        return "name: must not be empty"
+    if name in (".", "..") or any(c in name for c in '/\\\0') or name != name.strip():
+        return (f"name: {name!r} cannot be a folder name (no '/', '\\', leading or trailing spaces, "
+                f"'.' or '..')")
+    return None
+
+
+def _step_exceeds_stop(sc: Scenario) -> bool:
+    return sc.step_size is not None and sc.stop_time is not None and sc.step_size > sc.stop_time
 
 
 def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario:
@@ -91,6 +106,8 @@ def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario
                     setattr(sc, key, _as_float(key, value))
                 elif not isinstance(value, str):
                     problems.append(f"{key}: expected a string, got {value!r}")
+                elif key == "name" and _name_problem(value):
+                    problems.append(_name_problem(value))
                 else:
                     setattr(sc, key, value)
             except ScenarioError as e:
@@ -104,7 +121,7 @@ def scenario_from_dict(data: dict[str, Any], source: str = "<dict>") -> Scenario
             )
     if "name" not in data and source not in ("<dict>", "<defaults>"):
         sc.name = Path(source).stem
-    if sc.step_size > sc.stop_time:
+    if _step_exceeds_stop(sc):
         problems.append(f"step_size {sc.step_size} is larger than stop_time {sc.stop_time}")
     if problems:
         raise ScenarioError(f"scenario {source}:\n  " + "\n  ".join(problems))
@@ -118,6 +135,12 @@ def load_scenario(path: str | Path) -> Scenario:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ScenarioError(f"scenario file {path} not found") from None
+    except IsADirectoryError:
+        raise ScenarioError(f"scenario file {path} is a folder, not a TOML file") from None
+    except OSError as e:
+        raise ScenarioError(f"scenario file {path} cannot be read: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"scenario file {path} is not UTF-8 text ({e.reason} at byte {e.start})") from None
     except tomllib.TOMLDecodeError as e:
         raise ScenarioError(f"scenario file {path} is not valid TOML: {e}") from None
     return scenario_from_dict(data, source=str(path))
@@ -153,10 +176,12 @@ def apply_set(scenario: Scenario, assignment: str) -> Scenario:
     sc = copy.deepcopy(scenario)
     if key in TOP_LEVEL:
         if TOP_LEVEL[key] is str:
+            if key == "name" and _name_problem(text):
+                raise ScenarioError(f"--set {assignment!r}: {_name_problem(text)}")
             setattr(sc, key, text)
         else:
             setattr(sc, key, _as_float(f"--set {key}", _parse_value(text)))
-        if sc.step_size > sc.stop_time:
+        if _step_exceeds_stop(sc):
             raise ScenarioError(f"--set {assignment}: step_size {sc.step_size} > stop_time {sc.stop_time}")
         return sc
     unit, dot, name = key.partition(".")
@@ -273,6 +298,28 @@ def resolve(
     return out
 
 
+def with_default_experiment(scenario: Scenario, descriptions: dict[str, ModelDescription]) -> Scenario:
+    """``scenario`` with a stop time and step size: its own, or else the FMUs' DefaultExperiment
+    (the two FMUs must agree). ScenarioError if neither gives one."""
+    sc = copy.copy(scenario)
+    for key, attribute, xml in (("stop_time", "default_stop", "stopTime"), ("step_size", "default_step", "stepSize")):
+        if getattr(sc, key) is not None:
+            continue
+        declared = {unit: getattr(md, attribute) for unit, md in descriptions.items() if getattr(md, attribute)}
+        if not declared:
+            raise ScenarioError(f"scenario {sc.name!r} ({sc.source}) has no {key}, and neither FMU declares a "
+                                f"DefaultExperiment {xml}: set {key}")
+        if len(set(declared.values())) > 1:
+            raise ScenarioError(f"scenario {sc.name!r} ({sc.source}) has no {key}, and the FMUs' DefaultExperiment "
+                                f"{xml} differ (" + ", ".join(f"{u} {v:g}" for u, v in declared.items())
+                                + f"): set {key}")
+        setattr(sc, key, next(iter(declared.values())))
+    if _step_exceeds_stop(sc):
+        raise ScenarioError(f"scenario {sc.name!r} ({sc.source}): step_size {sc.step_size:g} s is larger than "
+                            f"stop_time {sc.stop_time:g} s")
+    return sc
+
+
 def effective_parameters(
     resolved: dict[str, list[tuple[ScalarVariable, Value]]], descriptions: dict[str, ModelDescription]
 ) -> dict[str, dict[str, Value]]:
@@ -300,12 +347,8 @@ def scenario_to_toml(sc: Scenario) -> str:
     def key(k: str) -> str:
         return k if k.replace("_", "").isalnum() else f'"{k}"'
 
-    lines = [
-        f"name = {json.dumps(sc.name)}",
-        f"description = {json.dumps(sc.description)}",
-        f"stop_time = {sc.stop_time!r}",
-        f"step_size = {sc.step_size!r}",
-    ]
+    lines = [f"name = {json.dumps(sc.name)}", f"description = {json.dumps(sc.description)}"]
+    lines += [f"{key} = {getattr(sc, key)!r}" for key in ("stop_time", "step_size") if getattr(sc, key) is not None]
     for unit in UNITS:
         lines.append(f"\n[{unit}]")
         lines += [f"{key(k)} = {fmt(v)}" for k, v in sc.section(unit).items()]

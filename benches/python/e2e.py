@@ -10,7 +10,7 @@ Rows (each times only the stepping loop, set-up excluded, like the compiled rows
 ``fmpy-driver-recording``  the same with the driver's default recording (every step at 1e-4)
 ``fmpy-bare``              the bare loop of the driver's six ctypes calls per step on the same FMUs
                            (no status checks, no bookkeeping)
-``fmpy-floor-driver``      the driver on do-nothing mock FMUs (``cosim.mockfmu``, "trivial"): the
+``fmpy-floor-driver``      the driver on do-nothing mock FMUs (``tests/python/mocks``, "trivial"): the
                            per-step floor of the driver
 ``fmpy-floor-bare``        the bare loop on the do-nothing mocks: fmpy/ctypes' own per-call floor
 ``pythonfmu-fmpy``         the bare loop with the pythonfmu controller (``--controller``) and our plant
@@ -30,14 +30,13 @@ Output: one JSON object on the last line: ``{"times": [...], "steps": n, "q_end"
 from __future__ import annotations
 
 import argparse
-import ctypes
 import json
 import math
 import sys
 import sysconfig
 import time
 import traceback
-from ctypes import c_double, c_uint
+from ctypes import c_double
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -85,29 +84,23 @@ def driver(plant: Path, controller: Path, stop_time: float, recording: bool):
 
 def bare(plant: Path, controller: Path, stop_time: float):
     """The six calls of a Gauss-Seidel step, straight on the ctypes functions the driver binds."""
-    from cosim.driver import load_unit
+    from cosim.fmu import FmuLog, load_unit
 
     p_unit, c_unit = load_unit(plant, "plant"), load_unit(controller, "controller")
     n = _steps(stop_time)
     h = 1e-4
-
-    def vrs(unit, names):
-        return (c_uint * len(names))(*(unit.md.variables[x].value_reference for x in names))
-
-    p_out, c_in = vrs(p_unit, MEASURED), vrs(c_unit, MEASURED)
-    c_u, p_u = vrs(c_unit, U_NAMES), vrs(p_unit, U_NAMES)
+    p_out, c_in = p_unit.value_references(MEASURED), c_unit.value_references(MEASURED)
+    c_u, p_u = c_unit.value_references(U_NAMES), p_unit.value_references(U_NAMES)
     buf9, buf3 = (c_double * 9)(), (c_double * 3)()
 
     def once():
-        comps = []
+        log = FmuLog()
+        instances = []
         for unit in (p_unit, c_unit):
-            c = unit.instantiate(unit.role)
-            comps.append(c)
-            for st in (unit.SetupExperiment(c, 0, 0.0, 0.0, 1, stop_time), unit.EnterInitializationMode(c),
-                       unit.ExitInitializationMode(c)):
-                if st > 1:
-                    raise RuntimeError(f"{unit.role}: initialization failed ({st})")
-        cp, cc = comps
+            inst = unit.instantiate(unit.role, log)
+            instances.append(inst)
+            inst.initialize(stop_time)
+        cp, cc = (inst.handle for inst in instances)
         pGet, pSet, pStep = p_unit.GetReal, p_unit.SetReal, p_unit.DoStep
         cGet, cSet, cStep = c_unit.GetReal, c_unit.SetReal, c_unit.DoStep
         t0 = time.perf_counter()
@@ -122,9 +115,8 @@ def bare(plant: Path, controller: Path, stop_time: float):
         pGet(cp, p_out, 9, buf9)
         wall = time.perf_counter() - t0
         q_end = list(buf9[:3])
-        for unit, c in ((p_unit, cp), (c_unit, cc)):
-            unit.Terminate(c)
-            unit.FreeInstance(c)
+        for inst in instances:
+            inst.free(terminate=True)
         if not all(math.isfinite(v) for v in q_end):
             raise RuntimeError("the bare loop produced a non-finite q")
         return wall, q_end
@@ -188,7 +180,9 @@ def interop(master: str, plant: Path, controller: Path, stop_time: float):
 
 
 def build_mocks(out: Path) -> dict:
-    from cosim.mockfmu import build_mock_fmus
+    """The mock FMUs of tests/python/mocks: "trivial" (the floor rows) and "model" (MODEL.md in C)."""
+    sys.path.insert(0, str(REPO / "tests" / "python"))
+    from mocks import build_mock_fmus
 
     trivial = build_mock_fmus(out / "trivial", "trivial")
     model = build_mock_fmus(out / "model", "model")

@@ -4,7 +4,7 @@ controller's constraint message, and the Jacobi ordering.
 
 Every test runs twice: on the Rust FMUs (``[rust]``; skipped/failed by conftest.py's rules while
 they are not built) and on ``[c-model]``, MODEL.md written in C behind the same interface
-(cosim/mock_model.c, built with gcc), which checks the master and these tests themselves
+(tests/python/mocks, built with gcc), which checks the master and these tests themselves
 independently of the Rust side. Each full run is made once per session and shared by the
 tests; a case-1 run is 100 000 steps, case 2 250 000.
 """
@@ -59,7 +59,7 @@ def fmus(request, tmp_path_factory) -> tuple[Path, Path]:
         return request.getfixturevalue("plant_fmu"), request.getfixturevalue("controller_fmu")
     if shutil.which("gcc") is None and shutil.which("cc") is None:
         pytest.skip("no C compiler for the C model")
-    from cosim.mockfmu import build_mock_fmus
+    from mocks import build_mock_fmus
 
     return build_mock_fmus(tmp_path_factory.mktemp("c_model"), "model")
 
@@ -140,7 +140,7 @@ def test_case1_vs_golden_continuous(case1):
     dq_early, dq_late = _max_dq(case1, g, idx, early), _max_dq(case1, g, idx, late)
     dU = _max_dU(case1, g, idx, g["time"] > 0.06)
     mine = cl.claims_from_result(case1)
-    ref = cl.compute_claims(g, "case1")
+    ref = cl.compute_claims(g, "case1", cl.voltage_limits(case1.parameters["controller"]))
     print(f"case 1 vs continuous: max |dq| {dq_early:.3g} (t < 2 s), {dq_late:.3g} (t >= 2 s); max |dU| (t > 0.06 s) {dU:.3g} V")
     assert dq_early <= 2e-3
     assert dq_late <= 1e-5
@@ -200,7 +200,7 @@ def test_jacobi_runs_case1_to_completion(fmus, case1):
 
 def test_outputs_written_from_session_runs(case1, case2, tmp_path):
     """What `python -m cosim run --case all` writes, from the runs above (no re-run)."""
-    from cosim.__main__ import write_case_outputs
+    from cosim.outputs import write_case_outputs
 
     cases = []
     for r in (case1, case2):
