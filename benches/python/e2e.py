@@ -180,7 +180,7 @@ def interop(master: str, plant: Path, controller: Path, stop_time: float):
 
 
 def build_mocks(out: Path) -> dict:
-    """The mock FMUs of tests/python/mocks: "trivial" (the floor rows) and "model" (MODEL.md in C)."""
+    """The mock FMUs of tests/python/mocks: "trivial" (the floor rows) and "model" (docs/model.md in C)."""
     sys.path.insert(0, str(REPO / "tests" / "python"))
     from mocks import build_mock_fmus
 

@@ -33,7 +33,7 @@ JOINTS = (1, 2, 3)
 #: plant outputs and controller outputs every runner reports (our driver's column names)
 PLANT_SIGNALS = {f"{c}{i}": f"{v}[{i}]" for v, c in (("q", "q"), ("qd", "qdot"), ("I", "I")) for i in JOINTS}
 CONTROLLER_SIGNALS = {f"{c}{i}": f"{v}[{i}]" for v, c in (("U", "U"), ("xi", "xi")) for i in JOINTS}
-#: the closed loop of INTERFACE.md: (plant output, controller input) and (controller output, plant input)
+#: the closed loop of docs/interface.md: (plant output, controller input) and (controller output, plant input)
 PLANT_TO_CONTROLLER = [(f"{v}[{i}]", f"{v}[{i}]") for v in ("q", "qd", "I") for i in JOINTS]
 CONTROLLER_TO_PLANT = [(f"U[{i}]", f"U[{i}]") for i in JOINTS]
 
@@ -374,7 +374,7 @@ CONTAINER_OUTPUTS = {f"plant_{n}": col for col, n in PLANT_SIGNALS.items()} | \
 
 def container_description(plant_name: str = "plant.fmu", controller_name: str = "controller.fmu") -> str:
     """The fmucontainer CSV description of the closed loop: both FMUs, the 12 links of
-    INTERFACE.md, and every recorded signal exposed as an output named ``<unit>_<port>``."""
+    docs/interface.md, and every recorded signal exposed as an output named ``<unit>_<port>``."""
     rows = ["rule;from_fmu;from_port;to_fmu;to_port", f"FMU;{plant_name};;;", f"FMU;{controller_name};;;"]
     rows += [f"LINK;{plant_name};{o};{controller_name};{i}" for o, i in PLANT_TO_CONTROLLER]
     rows += [f"LINK;{controller_name};{o};{plant_name};{i}" for o, i in CONTROLLER_TO_PLANT]

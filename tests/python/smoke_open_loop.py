@@ -1,6 +1,6 @@
 """Open-loop run of the plant FMU for 0.1 s with fmpy (part of scripts/main.sh, not a test).
 
-With U = 0 the arm is open-loop unstable (INTERFACE.md "Plant"), so the run is kept short. Prints
+With U = 0 the arm is open-loop unstable (docs/interface.md "Plant"), so the run is kept short. Prints
 the final joint positions and fails when a value is not finite.
 
     .venv/bin/python tests/python/smoke_open_loop.py [target/fmu/fmu_plant.fmu]

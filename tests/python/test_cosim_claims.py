@@ -1,5 +1,5 @@
 """cosim.claims and cosim.figures on the golden continuous run: an independent check that the
-metrics reproduce golden/README.md's "Case 1 figures from the continuous run" table to its
+metrics reproduce tests/golden/README.md's "Case 1 figures from the continuous run" table to its
 printed precision, and that every figure axis holds data spanning the run."""
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ def printed(x: float, text: str) -> bool:
     return f"{x:.{decimals}f}" == text
 
 
-# golden/README.md, "Case 1 figures from the continuous run"
+# tests/golden/README.md, "Case 1 figures from the continuous run"
 TABLE = {
     "xi0": ("-0.900", "0.800", "-0.750"),
     "min_margin": ("0.195", "0.186", "0.1905"),

@@ -255,7 +255,7 @@ def test_run_stopped_at_t0_writes_what_it_can(built_dir, tmp_path, assignment, u
 
 
 def test_run_stopped_later_keeps_rows_figures_and_claims(built_dir, tmp_path):
-    """MODEL.md 4: h = 1e-3 leaves the joint-2 bound at t ≈ 0.54 s."""
+    """docs/model.md §4: h = 1e-3 leaves the joint-2 bound at t ≈ 0.52 s."""
     out = tmp_path / "out"
     p = cosim("run", "--case", "case1", "--fmu-dir", str(built_dir), "--step-size", "1e-3", "--stop-time", "1",
               "--out", str(out), "--quiet")

@@ -1,5 +1,5 @@
 """The driver's loop, orderings, time handling, recording and failure reporting, against mock
-FMUs with INTERFACE.md's variable names and dynamics whose closed loop is known exactly
+FMUs with docs/interface.md's variable names and dynamics whose closed loop is known exactly
 (tests/python/mocks, "trivial": plant q' = U, controller U = -k1 q). Needs gcc, not the Rust FMUs."""
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """The closed loop (issue 4): case 1 against the golden co-simulation and the golden continuous
-run with golden/README.md's tolerances, case 2's claims, h = 1e-3 stopping with the
+run with tests/golden/README.md's tolerances, case 2's claims, h = 1e-3 stopping with the
 controller's constraint message, and the Jacobi ordering.
 
 Every test runs twice: on the Rust FMUs (``[rust]``; skipped/failed by conftest.py's rules while
-they are not built) and on ``[c-model]``, MODEL.md written in C behind the same interface
+they are not built) and on ``[c-model]``, docs/model.md written in C behind the same interface
 (tests/python/mocks, built with gcc), which checks the master and these tests themselves
 independently of the Rust side. Each full run is made once per session and shared by the
 tests; a case-1 run is 100 000 steps, case 2 250 000.
@@ -104,7 +104,7 @@ def _max_dU(r, g, idx, mask=slice(None)):
 
 
 def test_case1_defaults_are_the_paper_case(fmus):
-    """case1.toml sets nothing: the FMUs' defaults must be MODEL.md section 3's case 1."""
+    """case1.toml sets nothing: the FMUs' defaults must be case 1 of docs/model.md §3."""
     p = read_model_description(fmus[0]).variables
     c = read_model_description(fmus[1]).variables
     want_p = {"q0": (-1.8, 0.8, -0.6), "qd0": (0, 0, 0), "I0": (0.1, 0.1, 0.1)}
@@ -169,7 +169,7 @@ def test_case2_claims_hold(case2):
 
 
 def test_h_1e3_stops_with_the_constraint_message(fmus):
-    """MODEL.md 4: at h = 1e-3 case 1 leaves the joint-2 bound at t ≈ 0.54 s."""
+    """docs/model.md §4: at h = 1e-3 case 1 leaves the joint-2 bound at t ≈ 0.52 s."""
     r = run(*fmus, apply_set(builtin_scenario("case1"), "step_size=1e-3"), progress=False)
     print(r.message)
     assert not r.ok and r.status == "error"

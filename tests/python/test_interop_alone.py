@@ -4,7 +4,7 @@ fmpy's co-simulation loop: apply the inputs at t_k, fmi2DoStep(t_k, t_{k+1} - t_
 t_k = k h, record the outputs after the step at t_{k+1}; it passes stopTime to
 fmi2SetupExperiment. Alone:
 
-* the plant with U = 0 is open-loop unstable (INTERFACE.md) but well-behaved over 0.1 s;
+* the plant with U = 0 is open-loop unstable (docs/interface.md) but well-behaved over 0.1 s;
 * the controller with zero measurements reaches joint 2's bound only at 0.41 s.
 
 Like for like: the plant alone, fed the U our driver (Gauss-Seidel) held over each step, must

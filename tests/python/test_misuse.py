@@ -4,7 +4,7 @@ A careless master's view: the shared library is taken out of target/fmu/<id>.fmu
 through ctypes (fmi2_raw.py) with wrong states, NULL pointers, unknown value references, NaN and
 infinite values, invalid parameters, infeasible positions, too large or misplaced steps, corrupt
 serialized states, Reset and FreeInstance at every point. Every case asserts the status that
-INTERFACE.md ("Runtime rules", "Bad input") documents AND a log line that names the problem
+docs/interface.md ("Runtime rules", "Bad input") documents AND a log line that names the problem
 (function, variable, value, rule, joint, time, as the case calls for), and, when it is over,
 that no Real readable from any instance it made is NaN or infinite (the `made` fixture checks
 this at teardown for every instance still alive).
@@ -44,7 +44,7 @@ VOLTAGES = [f"U[{i}]" for i in JOINTS]
 TABLE = calling_sequence_table()
 REACHABLE = ("Instantiated", "InitializationMode", "StepComplete", "Terminated", "Error")
 GET_STATES = TABLE["fmi2GetReal"]
-# Controller bounds of eq. (33) at t = 0 with the case-1 defaults (INTERFACE.md: ref_k_*).
+# Controller bounds of eq. (33) at t = 0 with the case-1 defaults (docs/interface.md: ref_k_*).
 K_UPPER_0 = (0.2, 1.0, 0.2)
 K_LOWER_0 = (-2.0, -0.2, -0.8)
 
@@ -81,7 +81,7 @@ def made(fmus):
 
 
 def provoke_failure(inst: Instance) -> None:
-    """A failed computation (INTERFACE.md): the instance enters the Error state."""
+    """A failed computation (docs/interface.md): the instance enters the Error state."""
     if inst.fmu.model_identifier == "fmu_plant":
         assert inst.set(**{"U[2]": 1e6}) == OK
         assert inst.step(1.0) == ERROR, inst.dump()  # q2 reaches pi/2, M singular
@@ -443,7 +443,7 @@ def test_non_finite_input_is_refused_naming_it_and_the_last_good_values_stay(mad
     inst.assert_outputs_finite()
 
 
-# ---- 5. invalid parameters (every rule of INTERFACE.md's "Bad input" table) ------------------------
+# ---- 5. invalid parameters (every rule of docs/interface.md's "Bad input" table) ------------------------
 
 def parameter_rule_cases():
     cases = []
@@ -733,7 +733,7 @@ def test_status_query_of_the_wrong_kind_is_refused(made, key, case):
 # ---- 8. a too large communication step ----------------------------------------------------------------
 
 def closed_loop(plant: Instance, ctrl: Instance, h: float, steps: int, record: bool = False):
-    """INTERFACE.md's exchange: read plant outputs, set controller inputs, read U, set plant U,
+    """docs/interface.md's exchange: read plant outputs, set controller inputs, read U, set plant U,
     step both. Returns (failed call or None, trace of every Real of both after each step)."""
     trace = []
     for _ in range(steps):

@@ -1,6 +1,6 @@
 """The plant FMU driven through fmpy's low-level FMU2Slave, as a Python master would, under the
 held-input schedule of the plant crate's own open-loop test, against the same independent scipy
-reference (fmu_plant/model/tests/reference/, DOP853 at rtol 1e-12 of the MODEL.md equations).
+reference (fmu_plant/model/tests/reference/, DOP853 at rtol 1e-12 of the equations of docs/model.md).
 
 The Rust-side test (fmu_plant/model/tests) compares plant_model::step with this reference; here
 the packaged binary must reproduce it too, with the same tolerance: |dx| <= 1e-6 (1 + |x|) for

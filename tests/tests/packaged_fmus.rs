@@ -241,7 +241,7 @@ fn case2_through_the_fmus_agrees_with_the_continuous_loop() {
 
 #[test]
 fn a_too_large_step_stops_with_the_controller_constraint_message() {
-    // docs/model.md §4: h = 1e-3 drives case 1 out of the joint-2 bound at t ≈ 0.54 s.
+    // docs/model.md §4: h = 1e-3 drives case 1 out of the joint-2 bound at t ≈ 0.52 s.
     let (plant, controller) = units();
     let mut case1 = scenario("case1");
     case1.stop_time = 2.0;

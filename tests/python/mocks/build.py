@@ -13,7 +13,7 @@ FMU it stands in for. From each description this module derives
 
 The binary is ``fmi2_glue.c`` (the FMI functions, one copy for every mock) plus one model from
 ``models/``: ``trivial_*`` (closed-form dynamics for the driver's tests and the per-call floor
-of a Python master) or ``c_model_*`` (MODEL.md in C, an implementation independent of the Rust
+of a Python master) or ``c_model_*`` (docs/model.md in C, an implementation independent of the Rust
 one). Needs gcc (or cc); fmi2Functions.h comes from fmpy's bundled c-code folder.
 """
 
@@ -109,7 +109,7 @@ def build_mock_fmus(out_dir: str | Path, flavour: str = "trivial") -> tuple[Path
     """Compile both mock FMUs of ``flavour`` into ``out_dir``; returns (plant.fmu, controller.fmu).
 
     ``flavour``: ``"trivial"`` (plant q' = U, controller U = -k1 q: exact closed-loop formulas)
-    or ``"model"`` (MODEL.md in C: RK4 plant with 1e-5 s sub-steps, adaptation by the
+    or ``"model"`` (docs/model.md in C: RK4 plant with 1e-5 s sub-steps, adaptation by the
     controller's adaptation_method)."""
     import fmpy
 

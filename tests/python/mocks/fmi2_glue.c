@@ -1,5 +1,5 @@
 /* FMI 2.0 Co-Simulation functions shared by every mock model (mock.h): instance handling,
- * value access by value reference, DoStep's time rules (INTERFACE.md: |t - t_k| <= 1e-9
+ * value access by value reference, DoStep's time rules (docs/interface.md: |t - t_k| <= 1e-9
  * max(1, |t|), h > 0, t + h <= stop), and fmi2Error for everything a mock does not support. */
 #include <math.h>
 #include <stdarg.h>

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""Independent reference for the plant's open-loop trajectory (MODEL.md section 1).
+"""Independent reference for the plant's open-loop trajectory (docs/model.md §1).
 
-The equations below are transcribed from /work/shared/spec/MODEL.md section 1 and
-INTERFACE.md (sign of f_ext) directly, without looking at the Rust code: M, C and G are
+The equations below are transcribed from docs/model.md §1 and
+docs/interface.md (sign of f_ext) directly, without looking at the Rust code: M, C and G are
 assembled as full matrices and the acceleration is found with numpy.linalg.solve, so this is
 a different computation from the Rust one (which uses the diagonal of M and C q̇ in closed form).
 
@@ -31,7 +31,7 @@ from scipy.integrate import solve_ivp
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-# Paper values, MODEL.md 1.1 and 1.2.
+# Paper values, docs/model.md §1.1 and §1.2.
 m1, m2, m3 = 2.0, 1.0, 0.2
 L1, L2 = 0.35, 0.32
 g = 9.81
@@ -74,7 +74,7 @@ FEXT_SCHEDULE = [
     [0.5 * math.sin(1.3 * k), 0.8 * math.cos(0.7 * k), 0.3 * math.sin(0.9 * k + 0.5)] for k in range(20)
 ]
 
-X0 = np.array([-1.8, 0.8, -0.6, 0.0, 0.0, 0.0, 0.1, 0.1, 0.1])  # case 1, MODEL.md 3
+X0 = np.array([-1.8, 0.8, -0.6, 0.0, 0.0, 0.0, 0.1, 0.1, 0.1])  # case 1, docs/model.md §3
 
 
 def inertia(q):

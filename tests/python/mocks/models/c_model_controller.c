@@ -1,4 +1,4 @@
-/* MODEL.md section 2 in C: the controller, an implementation independent of the Rust one.
+/* docs/model.md §2 in C: the controller, an implementation independent of the Rust one.
  * Outputs from the inputs held at m->t; the adaptive states advance over a step by
  * adaptation_method: 0 = the exact solution of their dynamics with e2, e3, h1, h2 held over
  * the step, 1 = one explicit Euler step at the step's start (the golden co-simulation). */

@@ -1,4 +1,4 @@
-/* MODEL.md section 1 in C: the plant, an implementation independent of the Rust one. Classical
+/* docs/model.md §1 in C: the plant, an implementation independent of the Rust one. Classical
  * RK4 with sub-steps of at most 1e-5 s (the golden co-simulation's scheme); it ignores the
  * Rust plant's integrator parameters (rtol, atol, max_substep). */
 #include <math.h>
