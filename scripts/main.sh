@@ -8,7 +8,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 out="${1:-out}"
 
-bash scripts/setup.sh
+bash scripts/setup.sh main
 cargo fmu
 
 for fmu in target/fmu/fmu_plant.fmu target/fmu/fmu_controller.fmu; do

@@ -1,22 +1,41 @@
 #!/usr/bin/env bash
-# Idempotent set-up of this project on a Debian machine (run as root, or with sudo at hand):
-#   - libclang-dev, which fmi-sys needs to generate its FMI bindings with bindgen, and a C
-#     compiler (fmi-sys compiles a small C file); valgrind (the memory check); installed only
-#     when missing;
-#   - the Python environment .venv (Python >= 3.11) with the pinned requirements.txt (and
-#     requirements-bench.txt, requirements-interop.txt); pip runs only when a file changed since
-#     its last successful install;
-#   - libtbb12 and the run bit on ecospy's bundled binaries (the Ecos master of the interop tests);
-#     cargo-zigbuild + ziglang (requirements-interop.txt), with which `cargo fmu` builds the
-#     shipped .so for glibc 2.17.
-# The Rust toolchain (cargo, rustc, clippy, rustfmt) is expected on the machine already.
-# Override the interpreter with PYTHON=/path/to/python3.
+# Idempotent set-up of this project on a Debian machine (run as root, or with sudo at hand), in
+# one of two profiles:
+#
+#   bash scripts/setup.sh main   what the main job needs (scripts/main.sh): libclang-dev and a C
+#                                compiler (fmi-sys generates its FMI bindings with bindgen and
+#                                compiles a small C file), binutils (`cargo fmu` checks the
+#                                exported symbols and the dynamic flags), and .venv with
+#                                requirements.txt (fmpy, numpy, matplotlib for the run;
+#                                cargo-zigbuild and ziglang for the glibc-2.17 build);
+#   bash scripts/setup.sh montecarlo
+#                                the main profile plus requirements-montecarlo.txt (dask,
+#                                distributed, pyarrow, tqdm, scipy: `python -m cosim montecarlo`);
+#   bash scripts/setup.sh test   the main and montecarlo profiles plus what only the tests, benchmarks and
+#                                interoperability masters need (scripts/test.sh): valgrind,
+#                                libtbb12 (ecospy's libecosc.so), requirements-test.txt,
+#                                requirements-bench.txt and requirements-interop.txt.
+#
+# Debian packages are installed only when missing; pip runs for a requirements file only when it
+# changed since its last successful install. The Rust toolchain (cargo, rustc, clippy, rustfmt) is
+# expected on the machine already. Override the interpreter with PYTHON=/path/to/python3.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 
 say() { echo "setup.sh: $*"; }
+
+profile="${1:-}"
+case "$profile" in
+    main | montecarlo | test) ;;
+    *)
+        say "usage: bash scripts/setup.sh main|montecarlo|test (got '${profile}'): 'main'" \
+            "installs what scripts/main.sh needs, 'montecarlo' also what python -m cosim" \
+            "montecarlo needs, 'test' everything scripts/test.sh needs" >&2
+        exit 2
+        ;;
+esac
 
 as_root() {
     if [ "$(id -u)" -eq 0 ]; then
@@ -31,22 +50,32 @@ as_root() {
 
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
 
+apt_updated=no
+apt_install() {
+    export DEBIAN_FRONTEND=noninteractive
+    if [ "$apt_updated" = no ]; then
+        as_root apt-get update
+        apt_updated=yes
+    fi
+    as_root apt-get install -y --no-install-recommends "$@"
+}
+
 # --- Debian packages --------------------------------------------------------------------------
 missing=()
 if command -v dpkg-query >/dev/null 2>&1; then
     installed libclang-dev || missing+=(libclang-dev)
     command -v cc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
-    command -v nm >/dev/null 2>&1 || missing+=(binutils)   # cargo fmu checks the export list
-    command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)   # scripts/valgrind_memory.sh
-    installed libtbb12 || missing+=(libtbb12)             # ecospy's libecosc.so (interop tests)
+    command -v nm >/dev/null 2>&1 && command -v readelf >/dev/null 2>&1 || missing+=(binutils)
+    if [ "$profile" = test ]; then
+        command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)   # scripts/valgrind_memory.sh
+        installed libtbb12 || missing+=(libtbb12)                     # ecospy's libecosc.so
+    fi
 else
-    say "not a Debian system: make sure libclang and a C compiler are installed"
+    say "not a Debian system: make sure libclang, a C compiler and binutils are installed"
 fi
 if [ "${#missing[@]}" -gt 0 ]; then
     say "installing ${missing[*]}"
-    export DEBIAN_FRONTEND=noninteractive
-    as_root apt-get update
-    as_root apt-get install -y --no-install-recommends "${missing[@]}"
+    apt_install "${missing[@]}"
 fi
 
 # --- Python environment -----------------------------------------------------------------------
@@ -64,47 +93,38 @@ fi
 if [ ! -x .venv/bin/python ]; then
     if ! "$python" -c 'import ensurepip' 2>/dev/null; then
         say "installing python3-venv (ensurepip is missing)"
-        export DEBIAN_FRONTEND=noninteractive
-        as_root apt-get update
-        as_root apt-get install -y --no-install-recommends python3-venv
+        apt_install python3-venv
     fi
     say "creating .venv with $("$python" --version)"
     "$python" -m venv .venv
 fi
 
-stamp=.venv/.requirements.sha256
-wanted="$(sha256sum requirements.txt | cut -d' ' -f1)"
-if [ "$(cat "$stamp" 2>/dev/null)" != "$wanted" ]; then
-    say "installing requirements.txt into .venv"
-    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
-    echo "$wanted" > "$stamp"
-else
-    say ".venv is up to date with requirements.txt"
-fi
+# Installs one pinned requirements file into .venv unless it is unchanged since its last install.
+install_requirements() {
+    local file="$1"
+    local stamp=".venv/.${file%.txt}.sha256"
+    local wanted
+    wanted="$(sha256sum "$file" | cut -d' ' -f1)"
+    if [ "$(cat "$stamp" 2>/dev/null)" != "$wanted" ]; then
+        say "installing $file into .venv"
+        .venv/bin/python -m pip install --quiet --disable-pip-version-check -r "$file"
+        echo "$wanted" > "$stamp"
+    else
+        say ".venv is up to date with $file"
+    fi
+}
 
-# The benchmarks' extra packages (numba, pythonfmu, pyinstrument: benches/, BENCHMARKS.md).
-bench_stamp=.venv/.requirements-bench.sha256
-bench_wanted="$(sha256sum requirements-bench.txt | cut -d' ' -f1)"
-if [ "$(cat "$bench_stamp" 2>/dev/null)" != "$bench_wanted" ]; then
-    say "installing requirements-bench.txt into .venv"
-    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-bench.txt
-    echo "$bench_wanted" > "$bench_stamp"
-else
-    say ".venv is up to date with requirements-bench.txt"
+install_requirements requirements.txt
+if [ "$profile" = montecarlo ] || [ "$profile" = test ]; then
+    install_requirements requirements-montecarlo.txt
 fi
-
-# The interoperability masters and checkers (libcosimpy, ecospy, fmu-manipulation-toolbox) and
-# cargo-zigbuild + ziglang, with which `cargo fmu` builds the .so for glibc 2.17 (docs/masters.md).
-interop_stamp=.venv/.requirements-interop.sha256
-interop_wanted="$(sha256sum requirements-interop.txt | cut -d' ' -f1)"
-if [ "$(cat "$interop_stamp" 2>/dev/null)" != "$interop_wanted" ]; then
-    say "installing requirements-interop.txt into .venv"
-    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-interop.txt
-    echo "$interop_wanted" > "$interop_stamp"
-else
-    say ".venv is up to date with requirements-interop.txt"
+if [ "$profile" = test ]; then
+    install_requirements requirements-test.txt
+    install_requirements requirements-bench.txt
+    install_requirements requirements-interop.txt
+    # ecospy's wheel ships its executables without the run bit.
+    for exe in .venv/lib/python3*/site-packages/ecospy/binaries/ecos \
+        .venv/lib/python3*/site-packages/ecospy/binaries/proxyfmu; do
+        if [ -f "$exe" ] && [ ! -x "$exe" ]; then chmod +x "$exe"; fi
+    done
 fi
-# ecospy's wheel ships its executables without the run bit.
-for exe in .venv/lib/python3*/site-packages/ecospy/binaries/ecos .venv/lib/python3*/site-packages/ecospy/binaries/proxyfmu; do
-    if [ -f "$exe" ] && [ ! -x "$exe" ]; then chmod +x "$exe"; fi
-done

@@ -32,7 +32,7 @@ pytest_step() {
 }
 
 # Without the set-up nothing else can run.
-bash scripts/setup.sh || { echo "=== test.sh: setup FAILED"; exit 1; }
+bash scripts/setup.sh test || { echo "=== test.sh: setup FAILED"; exit 1; }
 
 step "package" cargo fmu
 step "cargo test" cargo test --workspace --profile test-opt

@@ -12,7 +12,7 @@
 # The harness is built with the cargo profile test-opt (what scripts/test.sh tests with, so its
 # build is shared); MEMORY_PROFILE=release for the shipped profile.
 #
-# Needs valgrind (scripts/setup.sh installs it) and the packaged FMUs (`cargo fmu`). The full
+# Needs valgrind (`bash scripts/setup.sh test` installs it) and the packaged FMUs (`cargo fmu`). The full
 # valgrind report is kept in target/valgrind/memory_loop.log.
 set -uo pipefail
 

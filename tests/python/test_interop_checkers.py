@@ -15,7 +15,7 @@ from conftest import FMU_IDS, require_fmu
 def _tool(name: str) -> str:
     exe = Path(sys.executable).with_name(name)
     if not exe.exists():
-        pytest.fail(f"{exe} is missing: run `bash scripts/setup.sh` (requirements.txt, requirements-interop.txt)")
+        pytest.fail(f"{exe} is missing: run `bash scripts/setup.sh test` (requirements-interop.txt)")
     return str(exe)
 
 

@@ -27,7 +27,7 @@ GLIBC_217_LIBS = {"libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "li
 def _binutil(name: str) -> str:
     exe = shutil.which(name)
     if exe is None:
-        pytest.fail(f"{name} not found: binutils is installed by scripts/setup.sh")
+        pytest.fail(f"{name} not found: binutils is installed by `bash scripts/setup.sh main`")
     return exe
 
 

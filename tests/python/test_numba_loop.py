@@ -21,7 +21,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "benches" / "python"))
 
-numba = pytest.importorskip("numba", reason="numba is installed by requirements-bench.txt")
+numba = pytest.importorskip("numba", reason="numba is installed by `bash scripts/setup.sh test` (requirements-bench.txt)")
 import numba_loop  # noqa: E402
 
 TOLERANCE_Q = 1e-6

@@ -27,7 +27,7 @@ fn no_leak_and_no_invalid_access_under_valgrind() {
     let valgrind = Command::new("valgrind").arg("--version").output();
     assert!(
         valgrind.is_ok_and(|o| o.status.success()),
-        "valgrind is not installed (scripts/setup.sh installs it)"
+        "valgrind is not installed (`bash scripts/setup.sh test` installs it)"
     );
     let output = Command::new("valgrind")
         .args([
