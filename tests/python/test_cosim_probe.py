@@ -31,7 +31,7 @@ def scenario(*sets: str):
     ("plant.m2=-1", "plant", "fmi2SetReal(m2=-1.0)", "m2 = -1 refused: must be > 0"),
     ("controller.a_o[1]=0", "controller", "fmi2SetReal(a_o[1]=0.0)", "a_o[1] = 0 refused"),
     ("controller.adaptation_method=7", "controller", "fmi2SetInteger(adaptation_method=7)", "adaptation_method = 7"),
-    ("plant.q0[2]=1.6", "plant", "fmi2ExitInitializationMode", "q0[2] = 1.6"),
+    ("plant.q0[2]=1.6", "plant", "fmi2SetReal(q0[2]=1.6)", "q0[2] = 1.6"),
     ("plant.q0[1]=1.0", "controller", "fmi2GetReal(every output)", "joint 1 is outside its constraint at t = 0 s"),
 ])
 def test_refusal_names_unit_call_and_message(plant_fmu, controller_fmu, assignment, unit, call, says):
