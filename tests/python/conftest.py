@@ -45,3 +45,33 @@ def plant_fmu(fmu_dir: Path) -> Path:
 @pytest.fixture(scope="session")
 def controller_fmu(fmu_dir: Path) -> Path:
     return require_fmu(fmu_dir, "fmu_controller")
+
+
+# ---- FMI 3.0 ---------------------------------------------------------------------------------------
+# The FMI 3.0 FMUs of both units are packaged into target/fmu/fmi3/<id>.fmu (override the folder
+# with FMU3_DIR), from the committed <id>/fmi3/modelDescription.xml.
+
+def fmi3_fmu_dir() -> Path:
+    return Path(os.environ.get("FMU3_DIR", REPO_ROOT / "target" / "fmu" / "fmi3"))
+
+
+def require_fmi3_fmu(model_identifier: str) -> Path:
+    """The path of fmi3/<model_identifier>.fmu; skips (no FMI 3 description yet) or fails (not built)."""
+    path = fmi3_fmu_dir() / f"{model_identifier}.fmu"
+    if path.is_file():
+        return path
+    committed = REPO_ROOT / model_identifier / "fmi3" / "modelDescription.xml"
+    if committed.is_file():
+        pytest.fail(f"{path} is missing although {committed.relative_to(REPO_ROOT)} is committed: build with "
+                    "`cargo build --release -p fmu_plant_fmi3 -p fmu_controller_fmi3` and package the FMI 3 FMUs")
+    pytest.skip(f"{path} does not exist: {model_identifier} has no FMI 3.0 description yet")
+
+
+@pytest.fixture(scope="session")
+def plant_fmu3() -> Path:
+    return require_fmi3_fmu("fmu_plant")
+
+
+@pytest.fixture(scope="session")
+def controller_fmu3() -> Path:
+    return require_fmi3_fmu("fmu_controller")
