@@ -182,14 +182,6 @@ class Variable:
     start: list[float] | None
     dims: tuple[int, ...] = ()
 
-    def element_names(self) -> list[str]:
-        """The FMI 2.0 names of the elements (`q[1]` ... `q[3]`), as the FMU's messages name them."""
-        if self.elements == 1 and not self.dims:
-            return [self.name]
-        if len(self.dims) == 2:
-            return [f"{self.name}[{r + 1},{c + 1}]" for r in range(self.dims[0]) for c in range(self.dims[1])]
-        return [f"{self.name}[{i + 1}]" for i in range(self.elements)]
-
 
 def _start_values(value, type_: str) -> list[float] | None:
     if value is None:
@@ -210,7 +202,6 @@ class Fmu:
         assert md.fmiVersion == "3.0", f"{fmu_path} is FMI {md.fmiVersion}"
         self.token: str = md.instantiationToken
         self.model_identifier: str = md.coSimulation.modelIdentifier
-        self.has_event_mode: bool = bool(md.coSimulation.hasEventMode)
         self.variables = []
         for v in md.modelVariables:
             dims = tuple(int(d.start) for d in v.dimensions)
@@ -432,12 +423,6 @@ class Instance:
         values = list(value) if isinstance(value, (list, tuple)) else [value]
         function = getattr(self.fmu, f"fmi3Set{v.type}")
         return function(self.c, vrs([v.vr]), 1, ARRAYS[v.type](values), len(values))
-
-    def get_named(self, name: str) -> tuple[int, list]:
-        v = self.fmu.by_name[name]
-        out = ARRAYS[v.type]([0] * v.elements)
-        status = getattr(self.fmu, f"fmi3Get{v.type}")(self.c, vrs([v.vr]), 1, out, v.elements)
-        return status, list(out)
 
     def float64_values(self) -> list[float]:
         """Every Float64 but time, in description order (arrays flattened)."""

@@ -39,7 +39,6 @@ import ctypes as C
 import json
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 import numpy as np

@@ -32,7 +32,6 @@ from __future__ import annotations
 import ctypes as C
 import json
 import math
-import re
 import shutil
 import subprocess
 import textwrap
@@ -501,12 +500,6 @@ def test_a_freed_handle_is_refused_without_reading_freed_memory_under_valgrind(f
 
 def null_cases():
     """(id, unit, state, call(inst, fmu_state, blob) -> status, needle)."""
-    def float_vr(i):
-        return vrs([i.fmu.of("Float64", "input")[0].vr])
-
-    def n_of(i):
-        return i.fmu.of("Float64", "input")[0].elements
-
     b = C.c_bool
     cases = [
         ("SetDebugLogging-categories", "plant", "StepMode",
@@ -531,7 +524,7 @@ def null_cases():
          "fmi3SerializeFMUState: the FMU state is NULL"),
         ("SerializeFMUState-serializedState", "plant", "StepMode",
          lambda i, s, blob: i.fmu.fmi3SerializeFMUState(i.c, s, None, len(blob)),
-         f"fmi3SerializeFMUState: serializedState is NULL with a length of"),
+         "fmi3SerializeFMUState: serializedState is NULL with a length of"),
         ("DeserializeFMUState-serializedState", "plant", "StepMode",
          lambda i, s, blob: i.fmu.fmi3DeserializeFMUState(i.c, None, len(blob), C.byref(C.c_void_p())),
          "fmi3DeserializeFMUState: serializedState is NULL with a length of"),
