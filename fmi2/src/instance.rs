@@ -370,9 +370,9 @@ impl<M: FmuModel> Instance<M> {
         blob: &[u8],
         existing: *mut c_void,
     ) -> Result<*mut c_void, Fault> {
-        let handle = self
-            .fmu_states
-            .deserialize(blob, existing, fmu_state::FMI2, self.guid)?;
+        let handle =
+            self.fmu_states
+                .deserialize(blob, existing, fmu_state::FMI2, self.guid, |_| Ok(()))?;
         self.event(|| format!("fmi2DeSerializeFMUstate: state {handle:p}"));
         Ok(handle)
     }

@@ -41,7 +41,15 @@ impl Mode for State {
     }
 
     fn holds_fmu_state(self) -> bool {
+        // FMU State Setable minus the modes these FMUs never enter (no structural parameters,
+        // clocks or intermediate updates): a state in one of them can only be forged.
         Function::GetFMUState.allowed_in(self)
+            && !matches!(
+                self,
+                State::ConfigurationMode
+                    | State::IntermediateUpdateMode
+                    | State::ReconfigurationMode
+            )
     }
 
     const EXIT_INITIALIZATION: &'static str = "fmi3ExitInitializationMode";
@@ -74,10 +82,10 @@ pub(crate) struct Instance<M: FmuModel> {
     /// fmi3InstantiateCoSimulation's `eventModeUsed`: the master will enter Event Mode.
     event_mode_used: bool,
     core: Core<M>,
-    /// A Set in Step Mode since the last step: a Get is then refused (FMI 3.0, section 4.2.1:
-    /// "Calling fmi3Get{VariableType} is not allowed after fmi3Set{VariableType} without calling
+    /// What was set in Step Mode since the last step (FMI 3.0, section 4.2.1: "Calling
+    /// fmi3Get{VariableType} is not allowed after fmi3Set{VariableType} without calling
     /// fmi3DoStep in between").
-    set_in_step_mode: bool,
+    set_in_step_mode: SetInStepMode,
     /// Every FMU state handed out and not yet freed.
     fmu_states: FmuStates<M, State>,
 }
@@ -120,7 +128,7 @@ impl<M: FmuModel> Instance<M> {
             token,
             event_mode_used,
             core: Core::fresh(State::Instantiated),
-            set_in_step_mode: false,
+            set_in_step_mode: SetInStepMode::Nothing,
             fmu_states: FmuStates::default(),
         }
     }
@@ -249,7 +257,7 @@ impl<M: FmuModel> Instance<M> {
         } else {
             State::StepMode
         };
-        self.set_in_step_mode = false;
+        self.set_in_step_mode = SetInStepMode::Nothing;
         self.event(|| {
             format!(
                 "fmi3ExitInitializationMode: initialized at t = {}, state {}",
@@ -269,7 +277,7 @@ impl<M: FmuModel> Instance<M> {
             );
         }
         self.core.state = State::EventMode;
-        self.set_in_step_mode = false;
+        self.set_in_step_mode = SetInStepMode::Nothing;
         Ok(Status::Ok)
     }
 
@@ -289,7 +297,7 @@ impl<M: FmuModel> Instance<M> {
     /// arguments and FMU states are kept.
     pub(crate) fn reset(&mut self) -> Outcome {
         self.core = Core::fresh(State::Instantiated);
-        self.set_in_step_mode = false;
+        self.set_in_step_mode = SetInStepMode::Nothing;
         self.event(|| "fmi3Reset: back to the start values, state Instantiated".to_owned());
         Ok(Status::Ok)
     }
@@ -362,16 +370,7 @@ impl<M: FmuModel> Instance<M> {
         time_value: impl Fn(f64) -> K::C,
     ) -> Outcome {
         let targets = self.targets::<K>(vrs, values.len(), type_name)?;
-        if self.core.state == State::StepMode && self.set_in_step_mode {
-            return refused(format!(
-                "a Get after a Set in Step Mode without fmi3DoStep in between is not allowed \
-                 (FMI 3.0, section 4.2.1: in Step Mode fmi3Get does not evaluate the model). For \
-                 the direct feedthrough of U on q, qd, I use Event Mode: instantiate with \
-                 eventModeUsed = true, fmi3EnterEventMode, set the inputs, get U, \
-                 fmi3UpdateDiscreteStates, fmi3EnterStepMode (docs/fmi3.md); or read {type_name} \
-                 values before setting the inputs"
-            ));
-        }
+        self.check_get_after_set(&targets, type_name)?;
         if targets
             .iter()
             .any(|target| matches!(target, Target::Variable(v) if v.causality.is_output()))
@@ -398,6 +397,41 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         Ok(Status::Ok)
+    }
+
+    /// A Get after a Set in Step Mode is refused where its values could be other than those of
+    /// the last communication point: always after a parameter was set, and after inputs were set
+    /// when an output read may depend on them directly. Outputs without direct feedthrough (the
+    /// plant's) are the state's, whatever the inputs, so reading them is unambiguous, and
+    /// masters that read every output after setting the inputs (a container FMU's
+    /// initialization) can run the plant.
+    fn check_get_after_set(&self, targets: &[Target<M>], type_name: &str) -> Result<(), Fault> {
+        if self.core.state != State::StepMode {
+            return Ok(());
+        }
+        let feedthrough = || {
+            targets
+                .iter()
+                .any(|target| matches!(target, Target::Variable(v) if v.causality.feeds_through()))
+        };
+        let advice = match self.set_in_step_mode {
+            SetInStepMode::Nothing => return Ok(()),
+            SetInStepMode::Inputs if !feedthrough() => return Ok(()),
+            SetInStepMode::Inputs if M::table().info.event_mode => {
+                "for the direct feedthrough of U on q, qd, I use Event Mode: instantiate with \
+                 eventModeUsed = true, fmi3EnterEventMode, set the inputs, get U, \
+                 fmi3UpdateDiscreteStates, fmi3EnterStepMode (docs/fmi3.md)"
+            }
+            SetInStepMode::Inputs | SetInStepMode::Parameters => {
+                "read the values before setting, or after the next fmi3DoStep"
+            }
+        };
+        refused(format!(
+            "a Get after a Set in Step Mode without fmi3DoStep in between is not allowed \
+             (FMI 3.0, section 4.2.1: in Step Mode fmi3Get does not evaluate the model) when the \
+             values read could depend on what was set: {advice}; or read {type_name} values \
+             before setting"
+        ))
     }
 
     /// fmi3Set{Float64,Int64,Boolean}: every value checked first; a refused call sets nothing.
@@ -437,8 +471,12 @@ impl<M: FmuModel> Instance<M> {
                 }
             }
         }
-        if self.core.state == State::StepMode && !vrs.is_empty() {
-            self.set_in_step_mode = true;
+        if self.core.state == State::StepMode {
+            for target in &targets {
+                if let Target::Variable(variable) = target {
+                    self.set_in_step_mode = self.set_in_step_mode.and(variable.causality);
+                }
+            }
         }
         Ok(Status::Ok)
     }
@@ -449,7 +487,7 @@ impl<M: FmuModel> Instance<M> {
     /// time reached.
     pub(crate) fn do_step(&mut self, point: f64, step: f64) -> Result<f64, Fault> {
         self.core.step(point, step)?;
-        self.set_in_step_mode = false;
+        self.set_in_step_mode = SetInStepMode::Nothing;
         Ok(self.core.time)
     }
 
@@ -474,8 +512,10 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi3SetFMUState: the instance becomes the FMU state, its calling-sequence state included.
     pub(crate) fn set_fmu_state(&mut self, handle: *mut c_void) -> Outcome {
-        self.core = self.fmu_states.get(handle)?;
-        self.set_in_step_mode = false;
+        let core = self.fmu_states.get(handle)?;
+        enterable(core.state, self.event_mode_used)?;
+        self.core = core;
+        self.set_in_step_mode = SetInStepMode::Nothing;
         self.event(|| {
             format!(
                 "fmi3SetFMUState: state {handle:p}, t = {}, state {}",
@@ -507,12 +547,48 @@ impl<M: FmuModel> Instance<M> {
         blob: &[u8],
         existing: *mut c_void,
     ) -> Result<*mut c_void, Fault> {
-        let handle = self
-            .fmu_states
-            .deserialize(blob, existing, fmu_state::FMI3, self.token)?;
+        let event_mode_used = self.event_mode_used;
+        let handle =
+            self.fmu_states
+                .deserialize(blob, existing, fmu_state::FMI3, self.token, |core| {
+                    enterable(core.state, event_mode_used)
+                })?;
         self.event(|| format!("fmi3DeserializeFMUState: state {handle:p}"));
         Ok(handle)
     }
+}
+
+/// What was set in Step Mode since the last step, the strongest kind kept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SetInStepMode {
+    Nothing,
+    Inputs,
+    Parameters,
+}
+
+impl SetInStepMode {
+    fn and(self, causality: model_description::Causality) -> Self {
+        match (self, causality) {
+            (SetInStepMode::Parameters, _) | (_, model_description::Causality::Parameter) => {
+                SetInStepMode::Parameters
+            }
+            _ => SetInStepMode::Inputs,
+        }
+    }
+}
+
+/// Refuses an FMU state in Event Mode for an instance that never enters it (the plant, or a
+/// controller instantiated with eventModeUsed = false).
+fn enterable(state: State, event_mode_used: bool) -> Result<(), Fault> {
+    if state == State::EventMode && !event_mode_used {
+        return refused(
+            "the FMU state is in state EventMode, which this instance never enters (it was \
+             instantiated with eventModeUsed = false, or the FMU has no Event Mode): take FMU \
+             states from an instance instantiated as this one was"
+                .to_owned(),
+        );
+    }
+    Ok(())
 }
 
 /// The FMI 3.0 type name of a variable, as its Get/Set functions are named.

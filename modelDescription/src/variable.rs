@@ -24,6 +24,15 @@ impl Causality {
         matches!(self, Causality::Output(_))
     }
 
+    /// Whether this is an output that may depend directly on an input while stepping (a listed
+    /// dependency counts as one: the list is not resolved here).
+    pub fn feeds_through(self) -> bool {
+        match self {
+            Causality::Output(dependencies) => dependencies.stepping != Dependencies::Nothing,
+            Causality::Parameter | Causality::Input => false,
+        }
+    }
+
     /// The FMI spelling.
     pub fn name(self) -> &'static str {
         match self {

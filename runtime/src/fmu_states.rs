@@ -103,13 +103,15 @@ impl<M: FmuModel, S: Mode> FmuStates<M, S> {
     }
 
     /// A blob of this FMU becomes an FMU state (`existing` overwritten when it is one of ours).
-    /// Anything else is refused, and nothing changes.
+    /// Anything else is refused, and nothing changes: besides the checks of every FMU state,
+    /// `fits_instance` refuses what the instance deserializing it could never be in.
     pub fn deserialize(
         &mut self,
         blob: &[u8],
         existing: *mut c_void,
         standard: Standard,
         identity: &str,
+        fits_instance: impl FnOnce(&Core<M, S>) -> Result<(), Fault>,
     ) -> Result<*mut c_void, Fault> {
         if !existing.is_null() {
             self.owned(existing)?;
@@ -122,6 +124,7 @@ impl<M: FmuModel, S: Mode> FmuStates<M, S> {
             }
         };
         core.validate()?;
+        fits_instance(&core)?;
         self.store(existing, core)
     }
 }

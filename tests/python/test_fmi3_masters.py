@@ -17,8 +17,7 @@ Each is compared with the FMI 2.0 driver run of the same ordering **bit for bit*
 model code on the same engine, the same time arguments (t_k = k h, h) and the same exchange give
 the same floating-point operations, so any difference is a bug.
 
-The other masters, measured (none runs case 1 with FMI 3 FMUs; the tests pin what each does, so
-that docs/masters.md stays true):
+The other masters, measured (the tests pin what each does, so that docs/masters.md stays true):
 
 * libcosim (libcosimpy 0.0.6, libcosim 0.11.2) reads FMI 1.0 and 2.0 only: loading an FMI 3 FMU
   fails with "Unsupported feature: Unsupported FMI version";
@@ -26,11 +25,14 @@ that docs/masters.md stays true):
   fmi3GetFloat64/fmi3SetFloat64 with nValues = 1 for an array of 3, which the FMUs refuse (every
   fmi3Error ends their run), cannot name an element (`plant::q[1]` is "No such real property"),
   and, honouring no status (as with FMI 2), runs to the stop time and reports success with zeros;
-* the fmu-manipulation-toolbox container (2.0), as an FMI 3 container (`-fmi 3`) or an FMI 2 one,
-  embeds FMI 3 FMUs with arrays and drives the controller's Event Mode, but in its initialization
-  it sets the plant's U and reads the plant's outputs again in Step Mode, a Get after a Set that
-  FMI 3.0 section 4.2.1 does not allow: the plant refuses, and the container's
-  fmi3ExitInitializationMode (fmi2ExitInitializationMode) fails.
+* the fmu-manipulation-toolbox container (2.0) as an FMI 3 container (`-fmi 3`) embeds FMI 3
+  FMUs with arrays and drives the controller's Event Mode. Its initialization sets the plant's U
+  and reads the plant's outputs again in Step Mode, a Get after a Set that FMI 3.0 section 4.2.1
+  tells masters not to make; the plant accepts it because its outputs have no direct
+  feedthrough (docs/fmi3.md), and the container's closed loop is our FMI 2 driver's
+  ``--ordering jacobi`` run bit for bit (it steps both FMUs, then exchanges, with t_k = k h and
+  h as our driver). As an FMI 2 container (`-fmi 2`) it passes an array to fmi3GetFloat64 as one
+  value (nValues = 1), which the plant refuses, and the container's fmi2GetReal fails.
 """
 
 from __future__ import annotations
@@ -233,35 +235,37 @@ def test_ecos_passes_arrays_as_scalars_the_fmus_refuse_and_ecos_reports_success_
     assert ecos_fmi3["got"] and ecos_fmi3["plant_q"] == 0.0  # not q0 = -1.8: the refused value never arrived
 
 
-# ---- fmu-manipulation-toolbox's container: a Get after a Set in the plant's Step Mode ----------------------
+# ---- fmu-manipulation-toolbox's container --------------------------------------------------------------
+
+CONTAINER_STOP = 1.0  # 10^4 steps: long enough for any ordering difference to show (4.9e-2 in q at 2 s)
 
 CONTAINER_CHILD = """
-import sys, fmpy
+import sys, fmpy, numpy as np
 try:
-    fmpy.simulate_fmu(sys.argv[1], stop_time=float(sys.argv[2]), output_interval=1e-4, debug_logging=True,
-                      output=["plant_q", "controller_U"])
+    res = fmpy.simulate_fmu(sys.argv[1], stop_time=float(sys.argv[2]), output_interval=float(sys.argv[3]),
+                            debug_logging=True, output=["plant_q", "controller_U"])
+    np.save(sys.argv[4], res)
     print("RESULT completed", flush=True)
 except Exception as e:
     print(f"RESULT {type(e).__name__}: {e}", flush=True)
 """
 
 
-def container_csv(links_u: bool = True) -> str:
+def container_csv() -> str:
     rows = ["rule;from_fmu;from_port;to_fmu;to_port", "FMU;plant.fmu;;;", "FMU;controller.fmu;;;"]
     rows += [f"LINK;plant.fmu;{n};controller.fmu;{n}" for n in ("q", "qd", "I")]
-    if links_u:
-        rows.append("LINK;controller.fmu;U;plant.fmu;U")
+    rows.append("LINK;controller.fmu;U;plant.fmu;U")
     rows += ["OUTPUT;plant.fmu;q;;plant_q", "OUTPUT;controller.fmu;U;;controller_U"]
     return "\n".join(rows) + "\n"
 
 
-def build_fmi3_container(plant: Path, ctrl: Path, out: Path, fmi: str, links_u: bool = True) -> Path:
+def build_fmi3_container(plant: Path, ctrl: Path, out: Path, fmi: str) -> Path:
     import shutil
 
     out.mkdir(parents=True, exist_ok=True)
     shutil.copyfile(plant, out / "plant.fmu")
     shutil.copyfile(ctrl, out / "controller.fmu")
-    (out / "closed_loop.csv").write_text(container_csv(links_u))
+    (out / "closed_loop.csv").write_text(container_csv())
     exe = Path(sys.executable).with_name("fmucontainer")
     cmd = [str(exe) if exe.exists() else "fmucontainer", "-container", f"closed_loop.csv:{H!r}", "-fmi", fmi,
            "-fmu-directory", str(out), "-no-auto-input", "-no-auto-output", "-no-auto-link"]
@@ -271,35 +275,39 @@ def build_fmi3_container(plant: Path, ctrl: Path, out: Path, fmi: str, links_u: 
     return fmu
 
 
-def run_container_child(fmu: Path, stop: float) -> tuple[str, str]:
-    p = subprocess.run([sys.executable, "-c", CONTAINER_CHILD, str(fmu), repr(stop)], capture_output=True, text=True,
-                       timeout=300, cwd=fmu.parent)
+def run_container_child(fmu: Path, stop: float) -> tuple[str, str, np.ndarray | None]:
+    """The container in fmpy.simulate_fmu in a child process (its log goes to the child's
+    stdout): the result line, the log, and the recorded q and U when it completed."""
+    saved = fmu.parent / "result.npy"
+    p = subprocess.run([sys.executable, "-c", CONTAINER_CHILD, str(fmu), repr(stop), repr(H), str(saved)],
+                       capture_output=True, text=True, timeout=600, cwd=fmu.parent)
     lines = [ln for ln in p.stdout.splitlines() if ln.startswith("RESULT ")]
     assert lines, f"the container child failed ({p.returncode}):\n{p.stdout[-2000:]}\n{p.stderr[-2000:]}"
-    return lines[-1][7:], p.stdout + p.stderr
+    result = np.load(saved) if saved.exists() else None
+    return lines[-1][7:], p.stdout + p.stderr, result
 
 
-@pytest.mark.parametrize("fmi", ["3", "2"], ids=["fmi3-container", "fmi2-container"])
-def test_container_initialization_reads_the_plant_after_setting_it_and_fails(plant_fmu3: Path, controller_fmu3: Path,
-                                                                             tmp_path: Path, fmi: str) -> None:
+def test_fmi3_container_runs_the_closed_loop_as_our_jacobi_driver_bit_for_bit(
+        plant_fmu3: Path, controller_fmu3: Path, plant_fmu: Path, controller_fmu: Path, tmp_path: Path) -> None:
     _need("fmu_manipulation_toolbox")
-    fmu = build_fmi3_container(plant_fmu3, controller_fmu3, tmp_path / f"fmi{fmi}", fmi)
-    result, log = run_container_child(fmu, SHORT)
-    assert result == f"FMICallException: fmi{fmi}ExitInitializationMode failed with status 3 (error).", result
-    assert "[closed_loop.plant.fmu] fmi3SetFloat64 -> fmi3OK (state StepMode)" in log
-    assert "[closed_loop.plant.fmu] fmi3GetFloat64: a Get after a Set in Step Mode without fmi3DoStep in between " \
-           "is not allowed" in log
-
-
-def test_container_drives_arrays_and_the_controllers_event_mode_when_the_plant_is_not_set(
-        plant_fmu3: Path, controller_fmu3: Path, tmp_path: Path) -> None:
-    """Without the U link (an open loop: the plant is never set) the FMI 3 container runs: the
-    Get after Set in its initialization is the only thing that stops the closed loop."""
-    _need("fmu_manipulation_toolbox")
-    fmu = build_fmi3_container(plant_fmu3, controller_fmu3, tmp_path / "open", "3", links_u=False)
-    result, log = run_container_child(fmu, SHORT)
+    fmu = build_fmi3_container(plant_fmu3, controller_fmu3, tmp_path / "fmi3", "3")
+    result, log, res = run_container_child(fmu, CONTAINER_STOP)
     assert result == "completed", result + log[-2000:]
-    assert "fmi3ExitInitializationMode: initialized at t = 0, state EventMode" in log
+    assert "[closed_loop.plant.fmu] fmi3SetFloat64 -> fmi3OK (state StepMode)" in log  # the Get after Set...
+    assert "fmi3Error" not in log  # ... accepted
     assert "[closed_loop.controller.fmu] fmi3UpdateDiscreteStates -> fmi3OK (state EventMode)" in log
     assert "[closed_loop.controller.fmu] fmi3EnterStepMode -> fmi3OK (state StepMode)" in log
-    assert "fmi3Error" not in log
+    ref = it.run_driver(plant_fmu, controller_fmu, CONTAINER_STOP, H, "jacobi")
+    assert ref.completed, ref.message
+    assert np.array_equal(res["time"], ref["time"])  # t_k = k h in both
+    for name, cols in (("plant_q", ("q1", "q2", "q3")), ("controller_U", ("U1", "U2", "U3"))):
+        assert np.array_equal(res[name], np.stack([ref[c] for c in cols], axis=1)), name
+
+
+def test_fmi2_container_passes_an_array_as_one_value_and_fails(plant_fmu3: Path, controller_fmu3: Path,
+                                                                tmp_path: Path) -> None:
+    _need("fmu_manipulation_toolbox")
+    fmu = build_fmi3_container(plant_fmu3, controller_fmu3, tmp_path / "fmi2", "2")
+    result, log, _ = run_container_child(fmu, SHORT)
+    assert result == "FMICallException: fmi2GetReal failed with status 3 (error).", result
+    assert "[closed_loop.plant.fmu] fmi3GetFloat64: nValues = 1, but the 1 value references name 3 values" in log

@@ -1131,14 +1131,21 @@ def test_joint_leaving_its_bounds_names_time_q_bounds_and_step_size_and_keeps_th
     assert inst.set_state(good_state) == OK and inst.reported_state() == "StepMode" and inst.step(H) == OK
 
 
-# ---- 13. Get after Set: refused in Step Mode, an evaluation in Event Mode ----------------------------------
+# ---- 13. Get after Set: refused in Step Mode where it could differ, an evaluation in Event Mode -------------
 
-GET_AFTER_SET = [("controller", "q", "U"), ("controller", "q", "k1"), ("controller", "k2", "xi"),
-                 ("plant", "U", "q"), ("plant", "f_ext", "U")]
+# (unit, set, get): the values read could depend on what was set, an output with direct
+# feedthrough after an input, anything after a tunable parameter.
+GET_AFTER_SET_REFUSED = [("controller", "q", "U"), ("controller", "I", "xi"), ("controller", "k2", "xi"),
+                         ("controller", "k2", "k1")]
+# (unit, set, get): the values read cannot depend on the inputs just set: the plant's outputs are
+# its state's (no direct feedthrough), parameters and inputs are what they are.
+GET_AFTER_SET_ACCEPTED = [("plant", "U", "q"), ("plant", "U", "tau"), ("plant", "f_ext", "qd"),
+                          ("plant", "f_ext", "U"), ("controller", "q", "k1")]
 
 
-@pytest.mark.parametrize("unit,set_name,get_name", GET_AFTER_SET, ids=[f"{u}-set-{s}-get-{g}" for u, s, g in GET_AFTER_SET])
-def test_get_after_set_in_step_mode_is_refused(made, unit, set_name, get_name):
+@pytest.mark.parametrize("unit,set_name,get_name", GET_AFTER_SET_REFUSED,
+                         ids=[f"{u}-set-{s}-get-{g}" for u, s, g in GET_AFTER_SET_REFUSED])
+def test_get_after_set_in_step_mode_is_refused_where_it_could_differ(made, unit, set_name, get_name):
     """FMI 3.0 section 4.2.1: in Step Mode fmi3Get does not evaluate the model, so a Get after a
     Set without fmi3DoStep in between is not allowed; reading before setting, or after the step, is."""
     inst = made(unit)
@@ -1156,31 +1163,22 @@ def test_get_after_set_in_step_mode_is_refused(made, unit, set_name, get_name):
     inst.get(get_name)  # after the step: allowed again
 
 
-def test_get_after_set_in_step_mode_of_the_controller_gives_the_event_mode_advice(made):
-    inst = made("controller")
-    drive(inst, "StepMode")
-    assert inst.set(q=[0.1, 0.2, 0.0]) == OK
-    refused_and_recovered(inst, lambda: inst.get_float64(["U"])[0],
-                          "For the direct feedthrough of U on q, qd, I use Event Mode",
-                          "instantiate with eventModeUsed = true, fmi3EnterEventMode, set the inputs, get U, "
-                          "fmi3UpdateDiscreteStates, fmi3EnterStepMode")
-
-
-@pytest.mark.xfail(strict=True, reason=(
-    "runtime bug: the plant's refusal of a Get after a Set in Step Mode gives the controller's advice "
-    "'For the direct feedthrough of U on q, qd, I use Event Mode: instantiate with eventModeUsed = true, "
-    "fmi3EnterEventMode, ...' (fmi3/src/instance.rs get_values), but the plant has no Event Mode "
-    "(hasEventMode=\"false\") and refuses eventModeUsed = true, and its outputs have no feedthrough: "
-    "the only advice that works for it is to read before setting or after fmi3DoStep. Seen in the "
-    "fmu-manipulation-toolbox container's initialization (docs/masters.md)."))
-def test_get_after_set_in_step_mode_of_the_plant_gives_advice_the_plant_can_follow(made):
-    inst = made("plant")
-    drive(inst, "StepMode")
-    assert inst.set(U=[1.0, 1.0, 1.0]) == OK
-    inst.clear_log()
-    assert inst.get_float64(["q"])[0] == ERROR
-    assert inst.logged("a Get after a Set in Step Mode"), inst.dump()
-    assert not inst.logged("eventModeUsed = true"), inst.dump()
+@pytest.mark.parametrize("unit,set_name,get_name", GET_AFTER_SET_ACCEPTED,
+                         ids=[f"{u}-set-{s}-get-{g}" for u, s, g in GET_AFTER_SET_ACCEPTED])
+def test_get_after_set_in_step_mode_is_accepted_where_it_cannot_differ(made, unit, set_name, get_name):
+    """What the Set cannot change reads as before it, the instance stays in Step Mode, and its
+    next step equals, bit for bit, that of a second instance given the same values without the Get."""
+    inst, twin = made(unit), made(unit, name="twin")
+    for i in (inst, twin):
+        drive(i, "StepMode")
+    before = inst.get(get_name)
+    given = [0.9 * v + 1e-3 for v in inst.get(set_name)]  # a small change, inside every bound
+    assert inst.set(**{set_name: given}) == OK and twin.set(**{set_name: given}) == OK
+    status, after = inst.get_float64([get_name])
+    assert status == OK and inst.reported_state() == "StepMode", inst.dump()
+    assert list(after) == list(before)
+    assert inst.step(H) == OK and twin.step(H) == OK
+    assert inst.payload()["model"] == twin.payload()["model"]
 
 
 def test_get_after_set_in_event_mode_evaluates_the_controller_as_fmi_2_does(made, fmi2_fmus, tmp_path):
@@ -1349,15 +1347,10 @@ FORGED_STATES = [("plant", "EventMode"), ("plant", "ConfigurationMode"), ("plant
                  ("controller", "IntermediateUpdateMode"), ("controller", "ReconfigurationMode")]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "runtime bug: a serialized FMU state whose calling-sequence state this instance can never be in "
-    "(Configuration/IntermediateUpdate/Reconfiguration Mode, which docs/fmi3.md and fmi3/src/state.rs say are "
-    "never entered, or Event Mode in the plant, which has hasEventMode=\"false\") is accepted by "
-    "fmi3DeserializeFMUState (fmi3OK) and fmi3SetFMUState then puts the instance in that state: "
-    "runtime/src/engine.rs Core::validate only asks Mode::holds_fmu_state, which fmi3/src/instance.rs answers "
-    "with fmi3GetFMUState's row of the table (the whole super state FMU State Setable)"))
 @pytest.mark.parametrize("key,state", FORGED_STATES, ids=[f"{k}-{s}" for k, s in FORGED_STATES])
 def test_serialized_state_in_a_state_this_instance_never_enters_is_refused(made, key, state):
+    """A blob forged into a mode these FMUs never enter (no structural parameters, clocks or
+    intermediate updates), or into Event Mode for an instance without it, is refused."""
     inst = made(key)
     drive(inst, "StepMode")
     version, token, payload = split_blob(inst.serialize(inst.get_state()))
@@ -1366,9 +1359,6 @@ def test_serialized_state_in_a_state_this_instance_never_enters_is_refused(made,
     slot = C.c_void_p()
     inst.clear_log()
     status = inst.deserialize(fmi3_blob(version, token, json.dumps(forged).encode()), slot)
-    if status == OK:  # the evidence, should it be accepted: the instance enters the forged state
-        assert inst.set_state(slot.value) == OK and inst.reported_state() == state
-        inst.reset()
     assert status == ERROR and inst.logged("fmi3DeserializeFMUState:", state), inst.dump()
 
 
