@@ -195,9 +195,11 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// An fmi3Error: logged (always), and the instance Terminated if it was in the super
-    /// state FMU State Setable.
+    /// state FMU State Setable (and not Terminated by an error already, whose own message says
+    /// so).
     fn fail(&mut self, message: &str, kept: &str) -> Status {
-        let ending = if self.core.state.is_setable() {
+        let ending = if self.core.state.is_setable() && self.core.state != State::TerminatedByError
+        {
             self.core.state = State::TerminatedByError;
             format!(
                 ". The instance is now Terminated ({kept}; FMI 3.0 ends a run at every \

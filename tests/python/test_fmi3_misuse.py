@@ -255,7 +255,11 @@ def assert_terminated_and_brought_back(inst: Instance, state_before: int, payloa
     now = inst.payload()
     assert now["state"] == TERMINATED_BY_ERROR, f"{now['state']} after an fmi3Error\n{inst.dump()}"
     assert without_state(now) == without_state(payload_before), "the refused call changed the instance"
-    assert inst.logged(TERMINATED_ADVICE, "fmi3Reset or fmi3SetFMUState bring it back"), inst.dump()
+    if state == TERMINATED_BY_ERROR:  # said once: the illegal-call message of that state says it
+        assert inst.logged("an fmi3Error terminated the run: fmi3Reset or fmi3SetFMUState bring the instance back")
+        assert not inst.logged(TERMINATED_ADVICE), inst.dump()
+    else:
+        assert inst.logged(TERMINATED_ADVICE, "fmi3Reset or fmi3SetFMUState bring it back"), inst.dump()
     if while_terminated is not None:
         while_terminated(inst)
     assert inst.set_state(state_before) == OK, inst.dump()
@@ -326,8 +330,6 @@ def test_call_in_a_wrong_state_is_refused_and_terminates_until_set_fmu_state(mad
     status = call(inst.fmu, inst.c, name)
     assert status == ERROR, f"{name} in {state}: {STATUS_NAMES.get(status, status)}"
     assert inst.logged(f"{name}: illegal call in state {table_state(state)}"), inst.dump()
-    if state == TERMINATED_BY_ERROR:
-        assert inst.logged("an fmi3Error terminated the run: fmi3Reset or fmi3SetFMUState bring the instance back")
     assert_terminated_and_brought_back(inst, before, payload, state)
 
 
