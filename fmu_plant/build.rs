@@ -1,6 +1,11 @@
 //! Exports only the `fmi2*` functions from the cdylib: links it with the shared linker version
 //! script `fmi2/exports.map` (see the comment there for why it names symbols, and why it needs
 //! lld, Rust's default linker on x86_64 Linux). Other targets keep rustc's own export list.
+//!
+//! Also marks the library NODELETE (`-z nodelete`): `dlclose` then leaves it mapped. On glibc
+//! older than 2.18 (the shipped binary's target is 2.17) Rust registers thread-local
+//! destructors as pthread-key destructors, which would run in unmapped code when a thread that
+//! called the FMU exits after the host unloaded it (rust-lang/rust#91979).
 
 use std::path::Path;
 
@@ -18,5 +23,6 @@ fn main() {
         // rustc passes --no-undefined-version; a name of the map that is not linked in (yet)
         // must not fail the link.
         println!("cargo::rustc-cdylib-link-arg=-Wl,--undefined-version");
+        println!("cargo::rustc-cdylib-link-arg=-Wl,-z,nodelete");
     }
 }
