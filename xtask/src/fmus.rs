@@ -1,0 +1,240 @@
+//! The FMUs `cargo fmu` packages, one row each, and what each standard asks of its package.
+//! Packaging another FMU, or an FMU in another standard, is adding a row to [`FMUS`].
+
+use std::path::{Path, PathBuf};
+
+use model_description::documentation::documentation_html;
+use model_description::guid::{guid, instantiation_token};
+use model_description::lint::problems;
+use model_description::{fmi2, fmi3, Standard, VariableTable};
+
+use crate::exports::{FMI2_FUNCTIONS, FMI3_FUNCTIONS};
+use crate::layout::Layout;
+use crate::staleness::check_committed;
+
+/// One FMU to package.
+pub struct Fmu {
+    pub standard: Standard,
+    /// The cdylib package that cargo builds; its lib target is named after the modelIdentifier
+    /// (checked against `cargo metadata`), so its binary is `lib<id>.so`.
+    pub package: &'static str,
+    /// The committed description, relative to the workspace root.
+    pub committed_description: &'static str,
+    /// Writes what goes into the FMU from its variable table.
+    pub describe: fn(Standard) -> Result<Described, String>,
+}
+
+/// Every FMU of the workspace.
+pub static FMUS: [Fmu; 2] = [
+    Fmu {
+        standard: Standard::Fmi2,
+        package: "fmu_plant",
+        committed_description: "fmu_plant/modelDescription.xml",
+        describe: |standard| describe(plant_fmu::table(), standard),
+    },
+    Fmu {
+        standard: Standard::Fmi2,
+        package: "fmu_controller",
+        committed_description: "fmu_controller/modelDescription.xml",
+        describe: |standard| describe(controller_fmu::table(), standard),
+    },
+];
+
+/// What packaging an FMU of one standard means.
+pub struct StandardFacts {
+    pub name: &'static str,
+    /// Where its `.fmu` files go, below the output directory (`""`: the directory itself).
+    pub out_subdir: &'static str,
+    /// The folder of the binary inside the `.fmu`, for x86_64 Linux.
+    pub binary_dir: &'static str,
+    /// Exactly the functions the binary must export.
+    pub exports: &'static [&'static str],
+    /// The cargo target directory of its cdylibs, below `<target>` (`""`: `<target>` itself).
+    /// The FMI 3.0 cdylibs have the same lib names as the FMI 2.0 ones (the name is the
+    /// modelIdentifier), so in one target directory each build would overwrite the other's
+    /// `lib<id>.so`, and cargo could take the other's file for its own up-to-date output.
+    pub cargo_target_subdir: &'static str,
+}
+
+pub const FMI2: StandardFacts = StandardFacts {
+    name: "FMI 2.0",
+    out_subdir: "",
+    binary_dir: "binaries/linux64",
+    exports: &FMI2_FUNCTIONS,
+    cargo_target_subdir: "",
+};
+
+pub const FMI3: StandardFacts = StandardFacts {
+    name: "FMI 3.0",
+    out_subdir: "fmi3",
+    binary_dir: "binaries/x86_64-linux",
+    exports: &FMI3_FUNCTIONS,
+    cargo_target_subdir: "fmi3-cdylibs",
+};
+
+pub fn facts(standard: Standard) -> &'static StandardFacts {
+    match standard {
+        Standard::Fmi2 => &FMI2,
+        Standard::Fmi3 => &FMI3,
+    }
+}
+
+impl StandardFacts {
+    /// The directory of this standard's `.fmu` files.
+    pub fn out_dir(&self, out: &Path) -> PathBuf {
+        match self.out_subdir {
+            "" => out.to_path_buf(),
+            subdir => out.join(subdir),
+        }
+    }
+
+    /// `<out>/[fmi3/]<id>.fmu`.
+    pub fn fmu_path(&self, out: &Path, model_identifier: &str) -> PathBuf {
+        self.out_dir(out).join(format!("{model_identifier}.fmu"))
+    }
+
+    /// The binary's name inside the `.fmu`.
+    pub fn binary_entry(&self, model_identifier: &str) -> String {
+        format!("{}/{model_identifier}.so", self.binary_dir)
+    }
+
+    /// The cargo target directory its cdylibs are built in.
+    pub fn cargo_target(&self, layout: &Layout) -> PathBuf {
+        match self.cargo_target_subdir {
+            "" => layout.target.clone(),
+            subdir => layout.target.join(subdir),
+        }
+    }
+}
+
+/// What one FMU's table gives its package.
+#[derive(Clone, Debug)]
+pub struct Described {
+    pub model_identifier: &'static str,
+    /// The GUID (FMI 2.0) or instantiation token (FMI 3.0).
+    pub identity: String,
+    pub model_description: String,
+    pub documentation: String,
+}
+
+/// Writes what goes into the FMU from its table in `standard`; a table with problems is refused.
+pub fn describe<M>(table: &VariableTable<M>, standard: Standard) -> Result<Described, String> {
+    let id = table.info.model_identifier;
+    let found = problems(table);
+    if !found.is_empty() {
+        return Err(format!(
+            "the variable table of {id} has problems:\n  {}",
+            found.join("\n  ")
+        ));
+    }
+    let (identity, model_description) = match standard {
+        Standard::Fmi2 => (guid(table), fmi2::model_description_xml(table)),
+        Standard::Fmi3 => (
+            instantiation_token(table),
+            fmi3::model_description_xml(table),
+        ),
+    };
+    Ok(Described {
+        model_identifier: id,
+        identity,
+        model_description,
+        documentation: documentation_html(table, standard),
+    })
+}
+
+/// Describes `fmus` and checks (with `update`: rewrites) their committed descriptions; returns
+/// each FMU with its description, or every stale one's message.
+pub fn committed_descriptions<'a>(
+    layout: &Layout,
+    fmus: impl IntoIterator<Item = &'a Fmu>,
+    update: bool,
+) -> Result<Vec<(&'a Fmu, Described)>, String> {
+    let mut described = Vec::new();
+    let mut stale = Vec::new();
+    for fmu in fmus {
+        let description = (fmu.describe)(fmu.standard)?;
+        let path = layout.root.join(fmu.committed_description);
+        match check_committed(&path, &description.model_description, update) {
+            Ok(done) => println!("cargo fmu: {done}"),
+            Err(error) => stale.push(error),
+        }
+        described.push((fmu, description));
+    }
+    if stale.is_empty() {
+        Ok(described)
+    } else {
+        Err(stale.join("\n"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_fixtures::{bad_table, toy_table};
+
+    #[test]
+    fn paths_of_each_standard() {
+        let out = Path::new("target/fmu");
+        assert_eq!(
+            FMI2.fmu_path(out, "fmu_plant"),
+            Path::new("target/fmu/fmu_plant.fmu")
+        );
+        assert_eq!(
+            FMI3.fmu_path(out, "fmu_plant"),
+            Path::new("target/fmu/fmi3/fmu_plant.fmu")
+        );
+        assert_eq!(
+            FMI2.binary_entry("fmu_plant"),
+            "binaries/linux64/fmu_plant.so"
+        );
+        assert_eq!(
+            FMI3.binary_entry("fmu_plant"),
+            "binaries/x86_64-linux/fmu_plant.so"
+        );
+        let layout = Layout::of_this_workspace();
+        assert_eq!(FMI2.cargo_target(&layout), layout.target);
+        assert_ne!(FMI3.cargo_target(&layout), layout.target);
+    }
+
+    /// Each row names its own package and committed file, and its table's modelIdentifier is the
+    /// package's (FMI 2.0) or the package without the `_fmi3` suffix (FMI 3.0).
+    #[test]
+    fn rows_are_distinct_and_consistent() -> Result<(), String> {
+        for (index, fmu) in FMUS.iter().enumerate() {
+            let id = (fmu.describe)(fmu.standard)?.model_identifier;
+            let expected_package = match fmu.standard {
+                Standard::Fmi2 => id.to_owned(),
+                Standard::Fmi3 => format!("{id}_fmi3"),
+            };
+            assert_eq!(fmu.package, expected_package);
+            let expected_file = match fmu.standard {
+                Standard::Fmi2 => format!("{id}/modelDescription.xml"),
+                Standard::Fmi3 => format!("{id}/fmi3/modelDescription.xml"),
+            };
+            assert_eq!(fmu.committed_description, expected_file);
+            for other in &FMUS[index + 1..] {
+                assert_ne!(fmu.package, other.package);
+                assert_ne!(fmu.committed_description, other.committed_description);
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn describes_both_standards_and_refuses_a_table_with_problems() -> Result<(), String> {
+        let two = describe(toy_table(), Standard::Fmi2)?;
+        let three = describe(toy_table(), Standard::Fmi3)?;
+        assert_eq!(two.identity, guid(toy_table()));
+        assert_eq!(three.identity, instantiation_token(toy_table()));
+        assert!(two.model_description.contains("fmiVersion=\"2.0\""));
+        assert!(three.model_description.contains("fmiVersion=\"3.0\""));
+        assert!(two.model_description.contains(&two.identity));
+        assert!(three.model_description.contains(&three.identity));
+
+        let error = describe(bad_table(), Standard::Fmi2)
+            .err()
+            .unwrap_or_default();
+        assert!(error.contains("start value of \"gain\""), "{error}");
+        Ok(())
+    }
+}
