@@ -93,6 +93,14 @@ impl StandardFacts {
         self.out_dir(out).join(format!("{model_identifier}.fmu"))
     }
 
+    /// `<out>/[fmi3/]debug/<id>.so.debug`: the symbols and debug information stripped from the
+    /// shipped binary.
+    pub fn debug_path(&self, out: &Path, model_identifier: &str) -> PathBuf {
+        self.out_dir(out)
+            .join("debug")
+            .join(format!("{model_identifier}.so.debug"))
+    }
+
     /// The binary's name inside the `.fmu`.
     pub fn binary_entry(&self, model_identifier: &str) -> String {
         format!("{}/{model_identifier}.so", self.binary_dir)
@@ -182,6 +190,14 @@ mod tests {
         assert_eq!(
             FMI3.fmu_path(out, "fmu_plant"),
             Path::new("target/fmu/fmi3/fmu_plant.fmu")
+        );
+        assert_eq!(
+            FMI2.debug_path(out, "fmu_plant"),
+            Path::new("target/fmu/debug/fmu_plant.so.debug")
+        );
+        assert_eq!(
+            FMI3.debug_path(out, "fmu_plant"),
+            Path::new("target/fmu/fmi3/debug/fmu_plant.so.debug")
         );
         assert_eq!(
             FMI2.binary_entry("fmu_plant"),

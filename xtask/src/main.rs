@@ -7,7 +7,9 @@
 //! 2. build the release cdylibs of each standard for glibc 2.17 with `cargo zigbuild`, so that
 //!    the shipped `.so` loads on old Linux systems too, or with `--target-glibc host` a plain
 //!    `cargo build` ([`build`]);
-//! 3. check that the `.so` exports exactly its standard's functions ([`exports`]);
+//! 3. check that the `.so` exports exactly its standard's functions ([`exports`]) and is marked
+//!    NODELETE ([`nodelete`]), then strip it, its symbols and debug information kept in a
+//!    separate debug file ([`strip`]);
 //! 4. write the `.fmu`: `modelDescription.xml`, the binary and `documentation/index.html`,
 //!    reproducible byte for byte ([`archive`]).
 
@@ -16,9 +18,11 @@ mod build;
 mod exports;
 mod fmus;
 mod layout;
+mod nodelete;
 mod options;
 mod package;
 mod staleness;
+mod strip;
 #[cfg(test)]
 mod test_fixtures;
 mod tools;

@@ -6,6 +6,7 @@ use model_description::Standard;
 
 pub const USAGE: &str = "\
 usage: cargo fmu [--fmi 2|3] [--update] [--no-build] [--target-glibc VERSION|host] [--out DIR]
+                 [--unstripped]
 
   --fmi 2|3                package the FMUs of one standard only (default: both): FMI 2.0 to
                            DIR/<id>.fmu, FMI 3.0 to DIR/fmi3/<id>.fmu
@@ -18,8 +19,13 @@ usage: cargo fmu [--fmi 2|3] [--update] [--no-build] [--target-glibc VERSION|hos
                            .venv from PyPI; found on PATH or in .venv/bin)
   --target-glibc host      plain `cargo build`: the .so needs the build machine's glibc or newer
   --out DIR                where to write the .fmu files (default: <target>/fmu)
+  --unstripped             keep the symbols and debug information in the binaries, for profilers
+                           that see only the FMU (e.g. `cargo fmu --no-build --unstripped --out
+                           target/fmu-unstripped`, then FMU_DIR=target/fmu-unstripped for
+                           scripts/callgrind_counts.sh)
 
-The export check needs binutils (nm).";
+Each binary is shipped stripped; its symbols and debug information go to DIR/debug/<id>.so.debug
+(DIR/fmi3/debug/ for FMI 3.0). Needs binutils (nm, readelf, objcopy).";
 
 /// The glibc the shipped `.so` is built for by default: RHEL/CentOS 7 era (2014).
 pub const DEFAULT_TARGET_GLIBC: &str = "2.17";
@@ -33,6 +39,8 @@ pub struct Options {
     /// `Some(version)`: `cargo zigbuild` for that glibc; `None`: a host `cargo build`.
     pub target_glibc: Option<String>,
     pub out: Option<PathBuf>,
+    /// Strip the binaries (their symbols and debug information go to a separate file).
+    pub strip: bool,
 }
 
 impl Default for Options {
@@ -43,6 +51,7 @@ impl Default for Options {
             build: true,
             target_glibc: Some(DEFAULT_TARGET_GLIBC.to_owned()),
             out: None,
+            strip: true,
         }
     }
 }
@@ -87,6 +96,7 @@ pub fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Options, 
                 }
                 options.target_glibc = Some(version);
             }
+            "--unstripped" => options.strip = false,
             "--out" => options.out = Some(args.next().ok_or("--out needs a directory")?.into()),
             "-h" | "--help" => return Err(USAGE.to_owned()),
             other => return Err(format!("unknown argument {other:?}\n{USAGE}")),
@@ -113,6 +123,7 @@ mod tests {
                 build: true,
                 target_glibc: Some("2.17".to_owned()),
                 out: None,
+                strip: true,
             }
         );
         assert_eq!(parse(&["--target-glibc", "host"])?.target_glibc, None);
@@ -129,8 +140,9 @@ mod tests {
             "x",
             "--fmi",
             "2",
+            "--unstripped",
         ])?;
-        assert!(all.update && !all.build);
+        assert!(all.update && !all.build && !all.strip);
         assert_eq!(all.target_glibc.as_deref(), Some("2.17"));
         assert_eq!(all.out, Some(PathBuf::from("x")));
         assert_eq!(all.standards, [Standard::Fmi2]);

@@ -1,6 +1,6 @@
 //! `cargo fmu` from end to end: for the chosen standards, the FMUs' descriptions (a stale
-//! committed one fails before the slow build), the build, and for each FMU the checked binary
-//! with its description and documentation in the `.fmu`.
+//! committed one fails before the slow build), the build, and for each FMU the checked and
+//! stripped binary with its description and documentation in the `.fmu`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -12,20 +12,29 @@ use crate::build::{build, so_dir};
 use crate::exports::check_exports;
 use crate::fmus::{committed_descriptions, facts, Described, Fmu, StandardFacts, FMUS};
 use crate::layout::Layout;
+use crate::nodelete::check_nodelete;
 use crate::options::Options;
+use crate::strip::strip;
 
-/// Packages one FMU of `standard` below `out`: checks that the binary at `so_path` exports
-/// exactly the standard's functions and writes `<out>/[fmi3/]<id>.fmu`, whose path it returns.
+/// Packages one FMU of `standard` below `out`: checks the binary at `so_path` (exactly the
+/// standard's exports, NODELETE), with `stripped` strips it into
+/// `<out>/[fmi3/]debug/<id>.so.debug`, and writes `<out>/[fmi3/]<id>.fmu`, whose path it
+/// returns.
 pub fn package_fmu(
     standard: &StandardFacts,
     described: &Described,
     so_path: &Path,
     out: &Path,
+    stripped: bool,
 ) -> Result<PathBuf, String> {
     let id = described.model_identifier;
     check_exports(so_path, standard)?;
-    let binary =
-        fs::read(so_path).map_err(|e| format!("cannot read {}: {e}", so_path.display()))?;
+    check_nodelete(so_path)?;
+    let binary = if stripped {
+        strip(so_path, &standard.debug_path(out, id))?
+    } else {
+        fs::read(so_path).map_err(|e| format!("cannot read {}: {e}", so_path.display()))?
+    };
     let entries = [
         Entry {
             name: "modelDescription.xml".to_owned(),
@@ -61,6 +70,7 @@ pub fn run(options: &Options) -> Result<(), String> {
             names.join(" or ")
         ));
     }
+
     let out = options
         .out
         .clone()
@@ -99,15 +109,23 @@ fn package_standard(
     };
     for (_, description) in group {
         let id = description.model_identifier;
+        let binary_entry = standard_facts.binary_entry(id);
         let so_path = so_dir.join(format!("lib{id}.so"));
-        let fmu_path = package_fmu(standard_facts, description, &so_path, out)?;
+        let fmu_path = package_fmu(standard_facts, description, &so_path, out, options.strip)?;
+        let binary = if options.strip {
+            format!(
+                "stripped; debug file {}",
+                standard_facts.debug_path(out, id).display()
+            )
+        } else {
+            "unstripped".to_owned()
+        };
         println!(
-            "cargo fmu: wrote {} ({}, identity {}): modelDescription.xml, {} (from {}), \
-             documentation/index.html",
+            "cargo fmu: wrote {} ({}, identity {}): modelDescription.xml, {binary_entry} (from {}, \
+             {binary}), documentation/index.html",
             fmu_path.display(),
             standard_facts.name,
             description.identity,
-            standard_facts.binary_entry(id),
             so_path.display(),
         );
     }
@@ -130,7 +148,15 @@ mod tests {
     const SHIPPED: ToyLibrary<'static> = ToyLibrary {
         functions: &FMI2_FUNCTIONS,
         version_script: true,
+        nodelete: true,
     };
+
+    fn section_names(path: &Path) -> Result<String, String> {
+        run_tool(
+            "readelf",
+            &[OsStr::new("-S"), OsStr::new("-W"), path.as_os_str()],
+        )
+    }
 
     fn dynamic_symbols(path: &Path) -> Result<String, String> {
         run_tool(
@@ -150,7 +176,7 @@ mod tests {
         let table = toy_table();
         let described = describe(table, Standard::Fmi2)?;
         let out = dir.join("fmu");
-        let path = package_fmu(&FMI2, &described, &so, &out)?;
+        let path = package_fmu(&FMI2, &described, &so, &out, true)?;
         assert_eq!(path, out.join("fmu_toy.fmu"));
 
         let entries = read_entries(&path)?;
@@ -164,29 +190,60 @@ mod tests {
             ]
         );
         assert_eq!(entries[0].1, model_description_xml(table).into_bytes());
-        assert_eq!(entries[1].1, fs::read(&so).map_err(|e| e.to_string())?);
         let html = String::from_utf8_lossy(&entries[2].1).into_owned();
         assert!(html.contains("The paper") && html.contains(&guid(table)));
         assert_eq!(entries[1].2.map(|mode| mode & 0o777), Some(0o755));
         assert_eq!(entries[0].2.map(|mode| mode & 0o777), Some(0o644));
         assert!(!path.with_extension("fmu.partial").exists());
-        assert_eq!(dynamic_symbols(&so)?.lines().count(), FMI2_FUNCTIONS.len());
 
-        // Same inputs, same bytes: the archive has fixed time stamps.
+        // The shipped binary: no symbol table and no DWARF, the same exports, a debug link to
+        // the debug file, which holds both.
+        let shipped = dir.join("shipped.so");
+        fs::write(&shipped, &entries[1].1).map_err(|e| e.to_string())?;
+        let sections = section_names(&shipped)?;
+        assert!(!sections.contains(".symtab") && !sections.contains(".debug_info"));
+        assert!(sections.contains(".gnu_debuglink"), "{sections}");
+        assert_eq!(dynamic_symbols(&shipped)?, dynamic_symbols(&so)?);
+        let debug = out.join("debug").join("fmu_toy.so.debug");
+        let debug_sections = section_names(&debug)?;
+        assert!(debug_sections.contains(".symtab") && debug_sections.contains(".debug_info"));
+        let original = fs::metadata(&so).map_err(|e| e.to_string())?.len();
+        assert!((entries[1].1.len() as u64) < original);
+        let link = run_tool(
+            "readelf",
+            &[
+                OsStr::new("-p"),
+                OsStr::new(".gnu_debuglink"),
+                shipped.as_os_str(),
+            ],
+        )?;
+        assert!(link.contains("fmu_toy.so.debug"), "{link}");
+
+        // Same inputs, same bytes: fixed time stamps, a deterministic strip.
         let first = fs::read(&path).map_err(|e| e.to_string())?;
-        package_fmu(&FMI2, &described, &so, &out)?;
+        let first_debug = fs::read(&debug).map_err(|e| e.to_string())?;
+        package_fmu(&FMI2, &described, &so, &out, true)?;
         assert_eq!(first, fs::read(&path).map_err(|e| e.to_string())?);
+        assert_eq!(first_debug, fs::read(&debug).map_err(|e| e.to_string())?);
+
+        // Unstripped, for profilers: the binary as built, and no debug file.
+        let unstripped_out = dir.join("unstripped");
+        let path = package_fmu(&FMI2, &described, &so, &unstripped_out, false)?;
+        let entries = read_entries(&path)?;
+        assert_eq!(entries[1].0, "binaries/linux64/fmu_toy.so");
+        assert_eq!(entries[1].1, fs::read(&so).map_err(|e| e.to_string())?);
+        assert!(!unstripped_out.join("debug").exists());
         let _ = fs::remove_dir_all(&dir);
         Ok(())
     }
 
     #[test]
-    fn refuses_binaries_with_other_exports() -> Result<(), String> {
+    fn refuses_binaries_with_other_exports_or_without_nodelete() -> Result<(), String> {
         let dir = scratch("refuse")?;
         let described = describe(toy_table(), Standard::Fmi2)?;
         let out = dir.join("fmu");
         let refusal = |so: &Path| {
-            package_fmu(&FMI2, &described, so, &out)
+            package_fmu(&FMI2, &described, so, &out, true)
                 .err()
                 .unwrap_or_default()
         };
@@ -213,6 +270,16 @@ mod tests {
         let error = refusal(&compile_toy_library(&dir, "unscripted", &unscripted)?);
         assert!(
             error.contains("\"toy_helper\"") && error.contains("besides"),
+            "{error}"
+        );
+
+        let unloadable = ToyLibrary {
+            nodelete: false,
+            ..SHIPPED
+        };
+        let error = refusal(&compile_toy_library(&dir, "unloadable", &unloadable)?);
+        assert!(
+            error.contains("-z nodelete") && error.contains("91979"),
             "{error}"
         );
 

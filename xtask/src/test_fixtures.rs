@@ -1,5 +1,5 @@
 //! What the packager's tests share: a toy variable table, scratch directories, archive reading,
-//! and real shared libraries compiled from C to check and package.
+//! and real shared libraries compiled from C to check, strip and package.
 
 use std::fs;
 use std::io::Read as _;
@@ -126,6 +126,7 @@ pub struct ToyLibrary<'a> {
     pub functions: &'a [&'a str],
     /// Linked with the FMI 2.0 version script `fmi2/exports.map`, which hides everything else.
     pub version_script: bool,
+    pub nodelete: bool,
 }
 
 /// Compiles `library` with the C compiler (`$CC`, else `cc`, which the workspace's own build
@@ -151,6 +152,9 @@ pub fn compile_toy_library(
     if library.version_script {
         let map = Layout::of_this_workspace().root.join("fmi2/exports.map");
         command.arg(format!("-Wl,--version-script={}", map.display()));
+    }
+    if library.nodelete {
+        command.arg("-Wl,-z,nodelete");
     }
     let output = command
         .output()

@@ -1,4 +1,4 @@
-//! The binutils programs the packager reads the binaries with.
+//! The binutils programs the packager reads and strips the binaries with.
 
 use std::ffi::OsStr;
 use std::process::Command;
@@ -8,8 +8,9 @@ use std::process::Command;
 pub fn run_tool(tool: &str, args: &[&OsStr]) -> Result<String, String> {
     let output = Command::new(tool).args(args).output().map_err(|error| {
         format!(
-            "cannot run {tool} ({error}): cargo fmu reads the binaries with binutils; \
-                 install it (Debian/Ubuntu: apt-get install binutils)"
+            "cannot run {tool} ({error}): cargo fmu reads and strips the binaries with \
+                 binutils (nm, readelf, objcopy); install it (Debian/Ubuntu: apt-get install \
+                 binutils)"
         )
     })?;
     if !output.status.success() {
