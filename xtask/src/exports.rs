@@ -212,4 +212,54 @@ mod tests {
         assert!(two.iter().all(|name| name.starts_with("fmi2")));
         assert!(three.iter().all(|name| name.starts_with("fmi3")));
     }
+
+    /// The function names `#define`d in a header of the standard (`fmi2Functions.h`,
+    /// `fmi3Functions.h`), leaving out the section whose heading contains `skip_section`.
+    fn defined_functions(header: &str, prefix: &str, skip_section: Option<&str>) -> Vec<String> {
+        let full_name = format!("{prefix}FullName(");
+        let mut skipping = false;
+        let mut names = Vec::new();
+        for line in header.lines() {
+            if line.starts_with("Functions for") {
+                skipping = skip_section.is_some_and(|skip| line.contains(skip));
+            }
+            let mut words = line.split_whitespace();
+            if let (Some("#define"), Some(name), Some(value)) =
+                (words.next(), words.next(), words.next())
+            {
+                if value.starts_with(&full_name) && !skipping {
+                    names.push(name.to_owned());
+                }
+            }
+        }
+        names
+    }
+
+    /// The lists are the standards' own: the headers that fmi-sys (a dependency of the FMI
+    /// runtime) ships, FMI 2.0 without its Model Exchange section.
+    #[test]
+    fn function_lists_are_the_headers() -> Result<(), String> {
+        let layout = crate::layout::Layout::of_this_workspace();
+        let metadata = crate::metadata::Metadata::of_workspace(&layout)?;
+        let fmi_sys = metadata.named("fmi-sys");
+        let [fmi_sys] = fmi_sys.as_slice() else {
+            return Err(format!(
+                "expected one fmi-sys package, found {}",
+                fmi_sys.len()
+            ));
+        };
+        let read = |path: &str| {
+            let path = fmi_sys.dir().join(path);
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))
+        };
+        let fmi2 = read("fmi-standard2/headers/fmi2Functions.h")?;
+        let fmi3 = read("fmi-standard3/headers/fmi3Functions.h")?;
+        assert_eq!(
+            defined_functions(&fmi2, "fmi2", Some("Model Exchange")),
+            FMI2_FUNCTIONS
+        );
+        assert_eq!(defined_functions(&fmi2, "fmi2", None).len(), 44);
+        assert_eq!(defined_functions(&fmi3, "fmi3", None), FMI3_FUNCTIONS);
+        Ok(())
+    }
 }

@@ -10,14 +10,18 @@
 //! 3. check that the `.so` exports exactly its standard's functions ([`exports`]) and is marked
 //!    NODELETE ([`nodelete`]), then strip it, its symbols and debug information kept in a
 //!    separate debug file ([`strip`]);
-//! 4. write the `.fmu`: `modelDescription.xml`, the binary and `documentation/index.html`,
-//!    reproducible byte for byte ([`archive`]).
+//! 4. list the crates linked into it with their licenses ([`linked`], [`licenses`]);
+//! 5. write the `.fmu`: `modelDescription.xml`, the binary, `documentation/index.html` and
+//!    `documentation/licenses/license.txt`, reproducible byte for byte ([`archive`]).
 
 mod archive;
 mod build;
 mod exports;
 mod fmus;
 mod layout;
+mod licenses;
+mod linked;
+mod metadata;
 mod nodelete;
 mod options;
 mod package;

@@ -1,6 +1,6 @@
 //! `cargo fmu` from end to end: for the chosen standards, the FMUs' descriptions (a stale
 //! committed one fails before the slow build), the build, and for each FMU the checked and
-//! stripped binary with its description and documentation in the `.fmu`.
+//! stripped binary with its description, documentation and licenses in the `.fmu`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -12,9 +12,15 @@ use crate::build::{build, so_dir};
 use crate::exports::check_exports;
 use crate::fmus::{committed_descriptions, facts, Described, Fmu, StandardFacts, FMUS};
 use crate::layout::Layout;
+use crate::licenses::license_text;
+use crate::linked::{check_against_metadata, linked_crates};
+use crate::metadata::Metadata;
 use crate::nodelete::check_nodelete;
 use crate::options::Options;
 use crate::strip::strip;
+
+/// Where the license file goes in the `.fmu` (FMI 2.0.4 and 3.0: `documentation/licenses/`).
+pub const LICENSE_ENTRY: &str = "documentation/licenses/license.txt";
 
 /// Packages one FMU of `standard` below `out`: checks the binary at `so_path` (exactly the
 /// standard's exports, NODELETE), with `stripped` strips it into
@@ -24,6 +30,7 @@ pub fn package_fmu(
     standard: &StandardFacts,
     described: &Described,
     so_path: &Path,
+    licenses: &str,
     out: &Path,
     stripped: bool,
 ) -> Result<PathBuf, String> {
@@ -51,6 +58,11 @@ pub fn package_fmu(
             contents: described.documentation.as_bytes(),
             mode: 0o644,
         },
+        Entry {
+            name: LICENSE_ENTRY.to_owned(),
+            contents: licenses.as_bytes(),
+            mode: 0o644,
+        },
     ];
     let fmu_path = standard.fmu_path(out, id);
     write_fmu(&fmu_path, &entries)?;
@@ -71,12 +83,24 @@ pub fn run(options: &Options) -> Result<(), String> {
         ));
     }
 
+    let metadata = Metadata::of_workspace(&layout)?;
+    for (fmu, description) in &described {
+        let cdylib = metadata.member(fmu.package)?.cdylib_name();
+        if cdylib != Some(description.model_identifier) {
+            return Err(format!(
+                "package {} builds the cdylib {cdylib:?}, but its table's modelIdentifier is {}: \
+                 the binary must be lib<modelIdentifier>.so (name the [lib] target after it)",
+                fmu.package, description.model_identifier
+            ));
+        }
+    }
+
     let out = options
         .out
         .clone()
         .unwrap_or_else(|| layout.target.join("fmu"));
     for &standard in &options.standards {
-        package_standard(&layout, options, &described, standard, &out)?;
+        package_standard(&layout, options, &metadata, &described, standard, &out)?;
     }
     Ok(())
 }
@@ -85,6 +109,7 @@ pub fn run(options: &Options) -> Result<(), String> {
 fn package_standard(
     layout: &Layout,
     options: &Options,
+    metadata: &Metadata,
     described: &[(&Fmu, Described)],
     standard: Standard,
     out: &Path,
@@ -107,11 +132,24 @@ fn package_standard(
     } else {
         so_dir(layout, options, standard_facts)
     };
-    for (_, description) in group {
+    let linked = linked_crates(layout, &packages)?;
+    for (fmu, description) in group {
         let id = description.model_identifier;
         let binary_entry = standard_facts.binary_entry(id);
+        let crates = linked
+            .get(fmu.package)
+            .ok_or_else(|| format!("cargo tree lists no package {}", fmu.package))?;
+        check_against_metadata(metadata, fmu.package, crates)?;
+        let licenses = license_text(metadata, fmu.package, &binary_entry, crates, &layout.root)?;
         let so_path = so_dir.join(format!("lib{id}.so"));
-        let fmu_path = package_fmu(standard_facts, description, &so_path, out, options.strip)?;
+        let fmu_path = package_fmu(
+            standard_facts,
+            description,
+            &so_path,
+            &licenses,
+            out,
+            options.strip,
+        )?;
         let binary = if options.strip {
             format!(
                 "stripped; debug file {}",
@@ -122,11 +160,12 @@ fn package_standard(
         };
         println!(
             "cargo fmu: wrote {} ({}, identity {}): modelDescription.xml, {binary_entry} (from {}, \
-             {binary}), documentation/index.html",
+             {binary}), documentation/index.html, {LICENSE_ENTRY} ({} crates)",
             fmu_path.display(),
             standard_facts.name,
             description.identity,
             so_path.display(),
+            crates.len()
         );
     }
     Ok(())
@@ -176,7 +215,7 @@ mod tests {
         let table = toy_table();
         let described = describe(table, Standard::Fmi2)?;
         let out = dir.join("fmu");
-        let path = package_fmu(&FMI2, &described, &so, &out, true)?;
+        let path = package_fmu(&FMI2, &described, &so, "the licenses\n", &out, true)?;
         assert_eq!(path, out.join("fmu_toy.fmu"));
 
         let entries = read_entries(&path)?;
@@ -186,12 +225,14 @@ mod tests {
             [
                 "modelDescription.xml",
                 "binaries/linux64/fmu_toy.so",
-                "documentation/index.html"
+                "documentation/index.html",
+                "documentation/licenses/license.txt"
             ]
         );
         assert_eq!(entries[0].1, model_description_xml(table).into_bytes());
         let html = String::from_utf8_lossy(&entries[2].1).into_owned();
         assert!(html.contains("The paper") && html.contains(&guid(table)));
+        assert_eq!(entries[3].1, b"the licenses\n");
         assert_eq!(entries[1].2.map(|mode| mode & 0o777), Some(0o755));
         assert_eq!(entries[0].2.map(|mode| mode & 0o777), Some(0o644));
         assert!(!path.with_extension("fmu.partial").exists());
@@ -222,13 +263,13 @@ mod tests {
         // Same inputs, same bytes: fixed time stamps, a deterministic strip.
         let first = fs::read(&path).map_err(|e| e.to_string())?;
         let first_debug = fs::read(&debug).map_err(|e| e.to_string())?;
-        package_fmu(&FMI2, &described, &so, &out, true)?;
+        package_fmu(&FMI2, &described, &so, "the licenses\n", &out, true)?;
         assert_eq!(first, fs::read(&path).map_err(|e| e.to_string())?);
         assert_eq!(first_debug, fs::read(&debug).map_err(|e| e.to_string())?);
 
         // Unstripped, for profilers: the binary as built, and no debug file.
         let unstripped_out = dir.join("unstripped");
-        let path = package_fmu(&FMI2, &described, &so, &unstripped_out, false)?;
+        let path = package_fmu(&FMI2, &described, &so, "", &unstripped_out, false)?;
         let entries = read_entries(&path)?;
         assert_eq!(entries[1].0, "binaries/linux64/fmu_toy.so");
         assert_eq!(entries[1].1, fs::read(&so).map_err(|e| e.to_string())?);
@@ -243,7 +284,7 @@ mod tests {
         let described = describe(toy_table(), Standard::Fmi2)?;
         let out = dir.join("fmu");
         let refusal = |so: &Path| {
-            package_fmu(&FMI2, &described, so, &out, true)
+            package_fmu(&FMI2, &described, so, "", &out, true)
                 .err()
                 .unwrap_or_default()
         };
