@@ -12,6 +12,13 @@
 #   - instructions per fmi2DoStep of each FMU, and per fmi2GetReal / fmi2SetReal call;
 #   - instructions per communication step of the whole loop, (Ir(STEPS) - Ir(0)) / STEPS,
 #     and the share of them spent in libm.
+# The counts are of the exported functions, which keep their names in the dynamic symbol table
+# of the stripped binaries that cargo fmu ships. For names inside the FMUs (callgrind_annotate),
+# package unstripped copies and count those:
+#   cargo fmu --no-build --unstripped --out target/fmu-unstripped
+#   FMU_DIR=target/fmu-unstripped bash scripts/callgrind_counts.sh
+# (valgrind cannot be pointed at the separate debug files target/fmu/debug/<id>.so.debug: it
+# looks for them beside the loaded .so, which the harness extracts to a fresh temporary folder.)
 # Needs the packaged FMUs (cargo fmu), valgrind and python3.
 set -euo pipefail
 

@@ -36,7 +36,8 @@ missing=()
 if command -v dpkg-query >/dev/null 2>&1; then
     installed libclang-dev || missing+=(libclang-dev)
     command -v cc >/dev/null 2>&1 || missing+=(gcc libc6-dev)
-    command -v nm >/dev/null 2>&1 || missing+=(binutils)   # cargo fmu checks the export list
+    # cargo fmu checks the exports (nm) and NODELETE (readelf), and strips the binaries (objcopy)
+    { command -v nm && command -v readelf && command -v objcopy; } >/dev/null 2>&1 || missing+=(binutils)
     command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)   # scripts/valgrind_memory.sh
     installed libtbb12 || missing+=(libtbb12)             # ecospy's libecosc.so (interop tests)
 else
