@@ -30,6 +30,7 @@ def test_archive_holds_the_committed_description_binary_and_documentation(
                 "modelDescription.xml",
                 f"binaries/linux64/{model_identifier}.so",
                 "documentation/index.html",
+                "documentation/licenses/license.txt",
             ]
         )
         packaged = archive.read("modelDescription.xml").decode("utf-8")
