@@ -1,4 +1,4 @@
-//! Building the cdylibs of one standard: the release build for an old glibc with
+//! Building the FMU cdylibs (both standards in one cargo build): the release build for an old glibc with
 //! `cargo zigbuild` (found on PATH or in the project's `.venv`), or a plain host `cargo build`.
 
 use std::ffi::OsString;
@@ -6,7 +6,6 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::fmus::StandardFacts;
 use crate::layout::Layout;
 use crate::options::Options;
 
@@ -14,8 +13,8 @@ use crate::options::Options;
 pub const TRIPLE: &str = "x86_64-unknown-linux-gnu";
 
 /// The directory the `.so` files of a build land in.
-pub fn so_dir(layout: &Layout, options: &Options, standard: &StandardFacts) -> PathBuf {
-    let target = standard.cargo_target(layout);
+pub fn so_dir(layout: &Layout, options: &Options) -> PathBuf {
+    let target = &layout.target;
     match &options.target_glibc {
         None => target.join("release"),
         Some(_) => target.join(TRIPLE).join("release"),
@@ -29,12 +28,7 @@ pub fn so_dir(layout: &Layout, options: &Options, standard: &StandardFacts) -> P
 /// hands those to bindgen (fmi-sys' build script), which runs elsewhere and then cannot find
 /// `stddef.h`. With zig in `<root>/.venv`, the workspace root is such a directory; the target
 /// directory is not.
-pub fn build_command(
-    layout: &Layout,
-    options: &Options,
-    standard: &StandardFacts,
-    packages: &[&str],
-) -> Command {
+pub fn build_command(layout: &Layout, options: &Options, packages: &[&str]) -> Command {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(&cargo);
     match &options.target_glibc {
@@ -50,10 +44,6 @@ pub fn build_command(
         }
     }
     command.args(["--release", "--lib"]);
-    let target = standard.cargo_target(layout);
-    if target != layout.target {
-        command.arg("--target-dir").arg(target);
-    }
     for package in packages {
         command.args(["-p", package]);
     }
@@ -106,14 +96,9 @@ fn zigbuild_path(layout: &Layout, version: &str) -> Result<OsString, String> {
     ))
 }
 
-/// Builds the cdylibs `packages` of `standard`; returns the directory of their `.so` files.
-pub fn build(
-    layout: &Layout,
-    options: &Options,
-    standard: &StandardFacts,
-    packages: &[&str],
-) -> Result<PathBuf, String> {
-    let mut command = build_command(layout, options, standard, packages);
+/// Builds the cdylibs `packages`; returns the directory of their `.so` files.
+pub fn build(layout: &Layout, options: &Options, packages: &[&str]) -> Result<PathBuf, String> {
+    let mut command = build_command(layout, options, packages);
     if let Some(version) = &options.target_glibc {
         command.env("PATH", zigbuild_path(layout, version)?);
         create_dir(&layout.target)?;
@@ -124,11 +109,10 @@ pub fn build(
         .map_err(|e| format!("cannot run {command:?}: {e}"))?;
     if !status.success() {
         return Err(format!(
-            "building the {} cdylibs {packages:?} failed ({status})",
-            standard.name
+            "building the cdylibs {packages:?} failed ({status})"
         ));
     }
-    Ok(so_dir(layout, options, standard))
+    Ok(so_dir(layout, options))
 }
 
 fn create_dir(dir: &Path) -> Result<(), String> {
@@ -138,7 +122,6 @@ fn create_dir(dir: &Path) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fmus::{FMI2, FMI3};
     use crate::options::parse_options;
 
     fn args_of(command: &Command) -> Vec<String> {
@@ -154,7 +137,7 @@ mod tests {
     fn build_command_is_the_glibc_2_17_release_build_of_the_cdylibs() -> Result<(), String> {
         let layout = Layout::of_this_workspace();
         let options = parse_options(Vec::new())?;
-        let command = build_command(&layout, &options, &FMI2, &FMI2_PACKAGES);
+        let command = build_command(&layout, &options, &FMI2_PACKAGES);
         let manifest = layout
             .root
             .join("Cargo.toml")
@@ -179,7 +162,7 @@ mod tests {
         // not from the workspace root: see build_command
         assert_eq!(command.get_current_dir(), Some(layout.target.as_path()));
         assert_eq!(
-            so_dir(&layout, &options, &FMI2),
+            so_dir(&layout, &options),
             layout
                 .target
                 .join("x86_64-unknown-linux-gnu")
@@ -193,7 +176,7 @@ mod tests {
     fn host_build_command_is_the_plain_release_build() -> Result<(), String> {
         let layout = Layout::of_this_workspace();
         let options = parse_options(["--target-glibc".to_owned(), "host".to_owned()])?;
-        let command = build_command(&layout, &options, &FMI2, &FMI2_PACKAGES);
+        let command = build_command(&layout, &options, &FMI2_PACKAGES);
         assert_eq!(
             args_of(&command),
             [
@@ -207,32 +190,7 @@ mod tests {
             ]
         );
         assert_eq!(command.get_current_dir(), Some(layout.root.as_path()));
-        assert_eq!(
-            so_dir(&layout, &options, &FMI2),
-            layout.target.join("release")
-        );
-        Ok(())
-    }
-
-    /// FMI 3.0 cdylibs share their lib names with the FMI 2.0 ones: they build into a target
-    /// directory of their own.
-    #[test]
-    fn fmi3_builds_into_its_own_target_directory() -> Result<(), String> {
-        let layout = Layout::of_this_workspace();
-        let options = parse_options(Vec::new())?;
-        let command = build_command(&layout, &options, &FMI3, &["fmu_plant_fmi3"]);
-        let own = layout.target.join("fmi3-cdylibs");
-        let args = args_of(&command);
-        let at = args
-            .iter()
-            .position(|arg| arg == "--target-dir")
-            .ok_or("no --target-dir")?;
-        assert_eq!(args[at + 1], own.to_string_lossy());
-        assert_eq!(args[args.len() - 2..], ["-p", "fmu_plant_fmi3"]);
-        assert_eq!(
-            so_dir(&layout, &options, &FMI3),
-            own.join("x86_64-unknown-linux-gnu").join("release")
-        );
+        assert_eq!(so_dir(&layout, &options), layout.target.join("release"));
         Ok(())
     }
 }

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use model_description::documentation::documentation_html;
+use model_description::fmi3::{terminals_and_icons_xml, TERMINALS_AND_ICONS_PATH};
 use model_description::guid::{guid, instantiation_token};
 use model_description::lint::problems;
 use model_description::{fmi2, fmi3, Standard, VariableTable};
@@ -15,27 +16,47 @@ use crate::staleness::check_committed;
 /// One FMU to package.
 pub struct Fmu {
     pub standard: Standard,
-    /// The cdylib package that cargo builds; its lib target is named after the modelIdentifier
-    /// (checked against `cargo metadata`), so its binary is `lib<id>.so`.
+    /// The cdylib package that cargo builds; its lib target has the package's name (checked
+    /// against `cargo metadata`), so its binary is `lib<package>.so`, shipped as `<id>.so`.
+    /// The FMI 3.0 packages are `<id>_fmi3`: two cdylibs of one name would overwrite each
+    /// other's `lib<id>.so` in the shared target directory.
     pub package: &'static str,
     /// The committed description, relative to the workspace root.
     pub committed_description: &'static str,
+    /// The committed `terminalsAndIcons.xml` (FMI 3.0), relative to the workspace root.
+    pub committed_terminals: Option<&'static str>,
     /// Writes what goes into the FMU from its variable table.
     pub describe: fn(Standard) -> Result<Described, String>,
 }
 
 /// Every FMU of the workspace.
-pub static FMUS: [Fmu; 2] = [
+pub static FMUS: [Fmu; 4] = [
     Fmu {
         standard: Standard::Fmi2,
         package: "fmu_plant",
         committed_description: "fmu_plant/modelDescription.xml",
+        committed_terminals: None,
         describe: |standard| describe(plant_fmu::table(), standard),
     },
     Fmu {
         standard: Standard::Fmi2,
         package: "fmu_controller",
         committed_description: "fmu_controller/modelDescription.xml",
+        committed_terminals: None,
+        describe: |standard| describe(controller_fmu::table(), standard),
+    },
+    Fmu {
+        standard: Standard::Fmi3,
+        package: "fmu_plant_fmi3",
+        committed_description: "fmu_plant/fmi3/modelDescription.xml",
+        committed_terminals: Some("fmu_plant/fmi3/terminalsAndIcons.xml"),
+        describe: |standard| describe(plant_fmu::table(), standard),
+    },
+    Fmu {
+        standard: Standard::Fmi3,
+        package: "fmu_controller_fmi3",
+        committed_description: "fmu_controller/fmi3/modelDescription.xml",
+        committed_terminals: Some("fmu_controller/fmi3/terminalsAndIcons.xml"),
         describe: |standard| describe(controller_fmu::table(), standard),
     },
 ];
@@ -49,11 +70,8 @@ pub struct StandardFacts {
     pub binary_dir: &'static str,
     /// Exactly the functions the binary must export.
     pub exports: &'static [&'static str],
-    /// The cargo target directory of its cdylibs, below `<target>` (`""`: `<target>` itself).
-    /// The FMI 3.0 cdylibs have the same lib names as the FMI 2.0 ones (the name is the
-    /// modelIdentifier), so in one target directory each build would overwrite the other's
-    /// `lib<id>.so`, and cargo could take the other's file for its own up-to-date output.
-    pub cargo_target_subdir: &'static str,
+    /// Where its terminals file goes in the `.fmu`, if the standard has one.
+    pub terminals_entry: Option<&'static str>,
 }
 
 pub const FMI2: StandardFacts = StandardFacts {
@@ -61,7 +79,7 @@ pub const FMI2: StandardFacts = StandardFacts {
     out_subdir: "",
     binary_dir: "binaries/linux64",
     exports: &FMI2_FUNCTIONS,
-    cargo_target_subdir: "",
+    terminals_entry: None,
 };
 
 pub const FMI3: StandardFacts = StandardFacts {
@@ -69,7 +87,7 @@ pub const FMI3: StandardFacts = StandardFacts {
     out_subdir: "fmi3",
     binary_dir: "binaries/x86_64-linux",
     exports: &FMI3_FUNCTIONS,
-    cargo_target_subdir: "fmi3-cdylibs",
+    terminals_entry: Some(TERMINALS_AND_ICONS_PATH),
 };
 
 pub fn facts(standard: Standard) -> &'static StandardFacts {
@@ -105,14 +123,6 @@ impl StandardFacts {
     pub fn binary_entry(&self, model_identifier: &str) -> String {
         format!("{}/{model_identifier}.so", self.binary_dir)
     }
-
-    /// The cargo target directory its cdylibs are built in.
-    pub fn cargo_target(&self, layout: &Layout) -> PathBuf {
-        match self.cargo_target_subdir {
-            "" => layout.target.clone(),
-            subdir => layout.target.join(subdir),
-        }
-    }
 }
 
 /// What one FMU's table gives its package.
@@ -123,6 +133,8 @@ pub struct Described {
     pub identity: String,
     pub model_description: String,
     pub documentation: String,
+    /// `terminalsAndIcons.xml` (FMI 3.0, when the table has terminals).
+    pub terminals: Option<String>,
 }
 
 /// Writes what goes into the FMU from its table in `standard`; a table with problems is refused.
@@ -135,11 +147,12 @@ pub fn describe<M>(table: &VariableTable<M>, standard: Standard) -> Result<Descr
             found.join("\n  ")
         ));
     }
-    let (identity, model_description) = match standard {
-        Standard::Fmi2 => (guid(table), fmi2::model_description_xml(table)),
+    let (identity, model_description, terminals) = match standard {
+        Standard::Fmi2 => (guid(table), fmi2::model_description_xml(table), None),
         Standard::Fmi3 => (
             instantiation_token(table),
             fmi3::model_description_xml(table),
+            (!table.info.terminals.is_empty()).then(|| terminals_and_icons_xml(table)),
         ),
     };
     Ok(Described {
@@ -147,6 +160,7 @@ pub fn describe<M>(table: &VariableTable<M>, standard: Standard) -> Result<Descr
         identity,
         model_description,
         documentation: documentation_html(table, standard),
+        terminals,
     })
 }
 
@@ -161,10 +175,27 @@ pub fn committed_descriptions<'a>(
     let mut stale = Vec::new();
     for fmu in fmus {
         let description = (fmu.describe)(fmu.standard)?;
-        let path = layout.root.join(fmu.committed_description);
-        match check_committed(&path, &description.model_description, update) {
+        let mut check = |file: &str, generated: &str| match check_committed(
+            &layout.root.join(file),
+            generated,
+            update,
+        ) {
             Ok(done) => println!("cargo fmu: {done}"),
             Err(error) => stale.push(error),
+        };
+        check(fmu.committed_description, &description.model_description);
+        match (fmu.committed_terminals, &description.terminals) {
+            (Some(file), Some(generated)) => check(file, generated),
+            (None, None) => {}
+            (Some(file), None) => stale.push(format!(
+                "{file} is named for {}, but its table has no terminals",
+                fmu.package
+            )),
+            (None, Some(_)) => stale.push(format!(
+                "the table of {} has terminals, but its row in xtask/src/fmus.rs names no \
+                 committed terminalsAndIcons.xml",
+                fmu.package
+            )),
         }
         described.push((fmu, description));
     }
@@ -207,9 +238,6 @@ mod tests {
             FMI3.binary_entry("fmu_plant"),
             "binaries/x86_64-linux/fmu_plant.so"
         );
-        let layout = Layout::of_this_workspace();
-        assert_eq!(FMI2.cargo_target(&layout), layout.target);
-        assert_ne!(FMI3.cargo_target(&layout), layout.target);
     }
 
     /// Each row names its own package and committed file, and its table's modelIdentifier is the
@@ -228,6 +256,14 @@ mod tests {
                 Standard::Fmi3 => format!("{id}/fmi3/modelDescription.xml"),
             };
             assert_eq!(fmu.committed_description, expected_file);
+            let expected_terminals = match fmu.standard {
+                Standard::Fmi2 => None,
+                Standard::Fmi3 => Some(format!("{id}/fmi3/terminalsAndIcons.xml")),
+            };
+            assert_eq!(
+                fmu.committed_terminals.map(str::to_owned),
+                expected_terminals
+            );
             for other in &FMUS[index + 1..] {
                 assert_ne!(fmu.package, other.package);
                 assert_ne!(fmu.committed_description, other.committed_description);

@@ -42,7 +42,7 @@ pub fn package_fmu(
     } else {
         fs::read(so_path).map_err(|e| format!("cannot read {}: {e}", so_path.display()))?
     };
-    let entries = [
+    let mut entries = vec![
         Entry {
             name: "modelDescription.xml".to_owned(),
             contents: described.model_description.as_bytes(),
@@ -64,6 +64,20 @@ pub fn package_fmu(
             mode: 0o644,
         },
     ];
+    match (standard.terminals_entry, &described.terminals) {
+        (Some(name), Some(terminals)) => entries.push(Entry {
+            name: name.to_owned(),
+            contents: terminals.as_bytes(),
+            mode: 0o644,
+        }),
+        (None, Some(_)) => {
+            return Err(format!(
+                "{id} has terminals, but {} has no terminals file",
+                standard.name
+            ))
+        }
+        (_, None) => {}
+    }
     let fmu_path = standard.fmu_path(out, id);
     write_fmu(&fmu_path, &entries)?;
     Ok(fmu_path)
@@ -84,13 +98,13 @@ pub fn run(options: &Options) -> Result<(), String> {
     }
 
     let metadata = Metadata::of_workspace(&layout)?;
-    for (fmu, description) in &described {
+    for (fmu, _) in &described {
         let cdylib = metadata.member(fmu.package)?.cdylib_name();
-        if cdylib != Some(description.model_identifier) {
+        if cdylib != Some(fmu.package) {
             return Err(format!(
-                "package {} builds the cdylib {cdylib:?}, but its table's modelIdentifier is {}: \
-                 the binary must be lib<modelIdentifier>.so (name the [lib] target after it)",
-                fmu.package, description.model_identifier
+                "package {} builds the cdylib {cdylib:?}: xtask/src/fmus.rs expects \
+                 lib{}.so (leave the [lib] target its package's name)",
+                fmu.package, fmu.package
             ));
         }
     }
@@ -99,19 +113,28 @@ pub fn run(options: &Options) -> Result<(), String> {
         .out
         .clone()
         .unwrap_or_else(|| layout.target.join("fmu"));
+    let so_dir = if options.build {
+        let packages: Vec<&str> = described.iter().map(|(fmu, _)| fmu.package).collect();
+        build(&layout, options, &packages)?
+    } else {
+        so_dir(&layout, options)
+    };
     for &standard in &options.standards {
-        package_standard(&layout, options, &metadata, &described, standard, &out)?;
+        package_standard(
+            &layout, options, &metadata, &described, standard, &so_dir, &out,
+        )?;
     }
     Ok(())
 }
 
-/// Builds and packages the FMUs of one standard (their cdylibs in one cargo build).
+/// Packages the built FMUs of one standard.
 fn package_standard(
     layout: &Layout,
     options: &Options,
     metadata: &Metadata,
     described: &[(&Fmu, Described)],
     standard: Standard,
+    so_dir: &Path,
     out: &Path,
 ) -> Result<(), String> {
     let standard_facts = facts(standard);
@@ -127,11 +150,6 @@ fn package_standard(
         return Ok(());
     }
     let packages: Vec<&str> = group.iter().map(|(fmu, _)| fmu.package).collect();
-    let so_dir = if options.build {
-        build(layout, options, standard_facts, &packages)?
-    } else {
-        so_dir(layout, options, standard_facts)
-    };
     let linked = linked_crates(layout, &packages)?;
     for (fmu, description) in group {
         let id = description.model_identifier;
@@ -141,7 +159,7 @@ fn package_standard(
             .ok_or_else(|| format!("cargo tree lists no package {}", fmu.package))?;
         check_against_metadata(metadata, fmu.package, crates)?;
         let licenses = license_text(metadata, fmu.package, &binary_entry, crates, &layout.root)?;
-        let so_path = so_dir.join(format!("lib{id}.so"));
+        let so_path = so_dir.join(format!("lib{}.so", fmu.package));
         let fmu_path = package_fmu(
             standard_facts,
             description,
@@ -160,12 +178,17 @@ fn package_standard(
         };
         println!(
             "cargo fmu: wrote {} ({}, identity {}): modelDescription.xml, {binary_entry} (from {}, \
-             {binary}), documentation/index.html, {LICENSE_ENTRY} ({} crates)",
+             {binary}), documentation/index.html, {LICENSE_ENTRY} ({} crates){}",
             fmu_path.display(),
             standard_facts.name,
             description.identity,
             so_path.display(),
-            crates.len()
+            crates.len(),
+            standard_facts
+                .terminals_entry
+                .filter(|_| description.terminals.is_some())
+                .map(|entry| format!(", {entry}"))
+                .unwrap_or_default()
         );
     }
     Ok(())
