@@ -55,8 +55,8 @@ SHORT = 0.01  # the failing masters need only a few steps to show what they do
 def _need(module: str) -> None:
     try:
         __import__(module)
-    except Exception as e:  # installed by scripts/setup.sh (requirements-interop.txt)
-        pytest.fail(f"{module} cannot be imported ({type(e).__name__}: {e}); run `bash scripts/setup.sh`, "
+    except Exception as e:  # installed by `bash scripts/setup.sh test` (requirements-interop.txt)
+        pytest.fail(f"{module} cannot be imported ({type(e).__name__}: {e}); run `bash scripts/setup.sh test`, "
                     f"which installs requirements-interop.txt (and libtbb12 for ecospy)")
 
 

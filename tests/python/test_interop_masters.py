@@ -39,7 +39,7 @@ STOP, H = 10.0, 1e-4
 def _need(module: str) -> None:
     try:
         __import__(module)
-    except Exception as e:  # installed by scripts/setup.sh (requirements-interop.txt)
+    except Exception as e:  # installed by `bash scripts/setup.sh test` (requirements-interop.txt)
         pytest.fail(f"{module} cannot be imported ({type(e).__name__}: {e}); run `bash scripts/setup.sh test`, "
                     f"which installs requirements-interop.txt (and libtbb12 for ecospy)")
 

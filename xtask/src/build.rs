@@ -88,8 +88,8 @@ fn zigbuild_path(layout: &Layout, version: &str) -> Result<OsString, String> {
     }
     Err(format!(
         "building the .so for glibc {version} needs cargo-zigbuild and zig, found neither on \
-         PATH nor in {}: run `bash scripts/setup.sh` (it installs both from PyPI into .venv, \
-         requirements-interop.txt), or `cargo install --locked cargo-zigbuild` plus `pip \
+         PATH nor in {}: run `bash scripts/setup.sh main` (it installs both from PyPI into .venv, \
+         requirements.txt), or `cargo install --locked cargo-zigbuild` plus `pip \
          install ziglang`; or build for this machine's glibc only with `cargo fmu \
          --target-glibc host`",
         venv_bin.display()
