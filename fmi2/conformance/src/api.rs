@@ -6,55 +6,57 @@ use std::sync::Arc;
 
 use fmi_sys::fmi2 as sys;
 
-/// The function type inside an fmi-sys `Option<fn>` typedef.
-pub trait Inner {
-    type F;
+/// An fmi-sys function typedef, which is an `Option` of the function pointer (NULL allowed).
+pub trait OptionalFunction {
+    /// The function pointer itself.
+    type Function;
 }
 
-impl<T> Inner for Option<T> {
-    type F = T;
+impl<T> OptionalFunction for Option<T> {
+    type Function = T;
 }
 
-/// The function pointer type of an fmi-sys typedef: `Of<fmi2DoStepTYPE>`.
-pub type Of<T> = <T as Inner>::F;
+/// The function pointer of an fmi-sys typedef, known to be present:
+/// `FunctionOf<fmi2DoStepTYPE>`.
+pub type FunctionOf<T> = <T as OptionalFunction>::Function;
 
 /// Every FMI 2.0 common and Co-Simulation function, typed by the fmi-sys typedefs.
 #[derive(Clone, Copy)]
 pub struct Symbols {
-    pub get_types_platform: Of<sys::fmi2GetTypesPlatformTYPE>,
-    pub get_version: Of<sys::fmi2GetVersionTYPE>,
-    pub set_debug_logging: Of<sys::fmi2SetDebugLoggingTYPE>,
-    pub instantiate: Of<sys::fmi2InstantiateTYPE>,
-    pub free_instance: Of<sys::fmi2FreeInstanceTYPE>,
-    pub setup_experiment: Of<sys::fmi2SetupExperimentTYPE>,
-    pub enter_initialization_mode: Of<sys::fmi2EnterInitializationModeTYPE>,
-    pub exit_initialization_mode: Of<sys::fmi2ExitInitializationModeTYPE>,
-    pub terminate: Of<sys::fmi2TerminateTYPE>,
-    pub reset: Of<sys::fmi2ResetTYPE>,
-    pub get_real: Of<sys::fmi2GetRealTYPE>,
-    pub get_integer: Of<sys::fmi2GetIntegerTYPE>,
-    pub get_boolean: Of<sys::fmi2GetBooleanTYPE>,
-    pub get_string: Of<sys::fmi2GetStringTYPE>,
-    pub set_real: Of<sys::fmi2SetRealTYPE>,
-    pub set_integer: Of<sys::fmi2SetIntegerTYPE>,
-    pub set_boolean: Of<sys::fmi2SetBooleanTYPE>,
-    pub set_string: Of<sys::fmi2SetStringTYPE>,
-    pub get_fmu_state: Of<sys::fmi2GetFMUstateTYPE>,
-    pub set_fmu_state: Of<sys::fmi2SetFMUstateTYPE>,
-    pub free_fmu_state: Of<sys::fmi2FreeFMUstateTYPE>,
-    pub serialized_fmu_state_size: Of<sys::fmi2SerializedFMUstateSizeTYPE>,
-    pub serialize_fmu_state: Of<sys::fmi2SerializeFMUstateTYPE>,
-    pub deserialize_fmu_state: Of<sys::fmi2DeSerializeFMUstateTYPE>,
-    pub get_directional_derivative: Of<sys::fmi2GetDirectionalDerivativeTYPE>,
-    pub set_real_input_derivatives: Of<sys::fmi2SetRealInputDerivativesTYPE>,
-    pub get_real_output_derivatives: Of<sys::fmi2GetRealOutputDerivativesTYPE>,
-    pub do_step: Of<sys::fmi2DoStepTYPE>,
-    pub cancel_step: Of<sys::fmi2CancelStepTYPE>,
-    pub get_status: Of<sys::fmi2GetStatusTYPE>,
-    pub get_real_status: Of<sys::fmi2GetRealStatusTYPE>,
-    pub get_integer_status: Of<sys::fmi2GetIntegerStatusTYPE>,
-    pub get_boolean_status: Of<sys::fmi2GetBooleanStatusTYPE>,
-    pub get_string_status: Of<sys::fmi2GetStringStatusTYPE>,
+    pub get_types_platform: FunctionOf<sys::fmi2GetTypesPlatformTYPE>,
+    pub get_version: FunctionOf<sys::fmi2GetVersionTYPE>,
+    pub set_debug_logging: FunctionOf<sys::fmi2SetDebugLoggingTYPE>,
+    pub instantiate: FunctionOf<sys::fmi2InstantiateTYPE>,
+    pub free_instance: FunctionOf<sys::fmi2FreeInstanceTYPE>,
+    pub setup_experiment: FunctionOf<sys::fmi2SetupExperimentTYPE>,
+    pub enter_initialization_mode: FunctionOf<sys::fmi2EnterInitializationModeTYPE>,
+    pub exit_initialization_mode: FunctionOf<sys::fmi2ExitInitializationModeTYPE>,
+    pub terminate: FunctionOf<sys::fmi2TerminateTYPE>,
+    pub reset: FunctionOf<sys::fmi2ResetTYPE>,
+    pub get_real: FunctionOf<sys::fmi2GetRealTYPE>,
+    pub get_integer: FunctionOf<sys::fmi2GetIntegerTYPE>,
+    pub get_boolean: FunctionOf<sys::fmi2GetBooleanTYPE>,
+    pub get_string: FunctionOf<sys::fmi2GetStringTYPE>,
+    pub set_real: FunctionOf<sys::fmi2SetRealTYPE>,
+    pub set_integer: FunctionOf<sys::fmi2SetIntegerTYPE>,
+    pub set_boolean: FunctionOf<sys::fmi2SetBooleanTYPE>,
+    pub set_string: FunctionOf<sys::fmi2SetStringTYPE>,
+    pub get_fmu_state: FunctionOf<sys::fmi2GetFMUstateTYPE>,
+    pub set_fmu_state: FunctionOf<sys::fmi2SetFMUstateTYPE>,
+    pub free_fmu_state: FunctionOf<sys::fmi2FreeFMUstateTYPE>,
+    pub serialized_fmu_state_size: FunctionOf<sys::fmi2SerializedFMUstateSizeTYPE>,
+    pub serialize_fmu_state: FunctionOf<sys::fmi2SerializeFMUstateTYPE>,
+    pub deserialize_fmu_state: FunctionOf<sys::fmi2DeSerializeFMUstateTYPE>,
+    pub get_directional_derivative: FunctionOf<sys::fmi2GetDirectionalDerivativeTYPE>,
+    pub set_real_input_derivatives: FunctionOf<sys::fmi2SetRealInputDerivativesTYPE>,
+    pub get_real_output_derivatives: FunctionOf<sys::fmi2GetRealOutputDerivativesTYPE>,
+    pub do_step: FunctionOf<sys::fmi2DoStepTYPE>,
+    pub cancel_step: FunctionOf<sys::fmi2CancelStepTYPE>,
+    pub get_status: FunctionOf<sys::fmi2GetStatusTYPE>,
+    pub get_real_status: FunctionOf<sys::fmi2GetRealStatusTYPE>,
+    pub get_integer_status: FunctionOf<sys::fmi2GetIntegerStatusTYPE>,
+    pub get_boolean_status: FunctionOf<sys::fmi2GetBooleanStatusTYPE>,
+    pub get_string_status: FunctionOf<sys::fmi2GetStringStatusTYPE>,
 }
 
 /// The functions, and the library they come from (kept loaded as long as any clone lives).

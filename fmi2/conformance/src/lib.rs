@@ -28,7 +28,7 @@ mod checks;
 mod recorder;
 mod session;
 
-pub use api::{Api, Inner, Of, Symbols};
+pub use api::{Api, Symbols};
 pub use checks::{foreign_instance_handles_refused, CHECKS};
 pub use recorder::{LogEntry, LogRecorder};
 pub use session::{expect, status, Session};
