@@ -1,7 +1,8 @@
 //! No heap allocation in the controller FMU's fmi2SetReal, fmi2GetReal (output evaluation) and
 //! fmi2DoStep after initialization, over the whole of case 1 (100 000 steps; the measurements
 //! replayed from the monolithic loop, so the controller computes exactly the closed loop's U).
-//! One `#[test]`: the counter is process-wide. Why this is the shipped code: `common/mod.rs`.
+//! Why this is the shipped code: `common/mod.rs`.
+// `export_fmu!` defines the FMU's `unsafe extern "C"` functions in this binary.
 #![allow(unsafe_code)]
 
 mod common;
@@ -12,7 +13,7 @@ use fmu_benches::{measured, per_joint, Replay};
 fmi2::export_fmu!(controller_fmu::ControllerFmu);
 
 #[global_allocator]
-static GLOBAL: common::Counting = common::Counting;
+static ALLOCATOR: test_support::CountingAllocator = test_support::CountingAllocator;
 
 #[test]
 fn controller_hot_path_allocates_nothing() {

@@ -1,7 +1,8 @@
 //! No heap allocation in the plant FMU's fmi2SetReal, fmi2GetReal and fmi2DoStep after
 //! initialization, over the whole of case 1 (100 000 steps; U replayed from the monolithic
-//! loop, so the plant goes through exactly the states of the closed loop). One `#[test]`: the
-//! counter is process-wide. Why this is the shipped code: `common/mod.rs`.
+//! loop, so the plant goes through exactly the states of the closed loop). Why this is the
+//! shipped code: `common/mod.rs`.
+// `export_fmu!` defines the FMU's `unsafe extern "C"` functions in this binary.
 #![allow(unsafe_code)]
 
 mod common;
@@ -12,7 +13,7 @@ use plant_fmu::PlantFmu;
 fmi2::export_fmu!(plant_fmu::PlantFmu);
 
 #[global_allocator]
-static GLOBAL: common::Counting = common::Counting;
+static ALLOCATOR: test_support::CountingAllocator = test_support::CountingAllocator;
 
 #[test]
 fn plant_hot_path_allocates_nothing() {

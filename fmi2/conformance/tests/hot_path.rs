@@ -1,54 +1,24 @@
 //! The hot path allocates nothing, and fmi2FreeInstance frees every copy of the model.
 //!
-//! One `#[test]` in this binary: the allocation counter and the live-model count are
-//! process-wide, so nothing else may run alongside.
+//! One `#[test]` in this binary: the live-model count is process-wide, so nothing else may run
+//! alongside.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
-// A counting global allocator is an `unsafe impl`.
+// `export_fmu!` defines the toy's `unsafe extern "C"` functions here, and the test calls them.
 #![allow(unsafe_code)]
 
 mod toy;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 
 use fmi2::{State, Status};
 use fmi2_conformance::Session;
+use test_support::{allocations_during, CountingAllocator};
 use toy::vr;
 
 fmi2::export_fmu!(toy::Toy);
 
-/// Counts allocations while `COUNTING` is on.
-struct Counting;
-
-static COUNTING: AtomicBool = AtomicBool::new(false);
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator unchanged; the counters are atomics.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: the caller's contract, forwarded.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: the caller's contract, forwarded.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.load(Ordering::Relaxed) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        // SAFETY: the caller's contract, forwarded.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 fn no_allocation_in_set_get_step() {
     let subject = toy::subject(fmi2_conformance::linked_api!());
@@ -73,26 +43,19 @@ fn no_allocation_in_set_get_step() {
     for k in 0..10 {
         cycle(k);
     }
-    ALLOCATIONS.store(0, Ordering::SeqCst);
-    COUNTING.store(true, Ordering::SeqCst);
-    for k in 10..1010 {
-        cycle(k);
-    }
-    COUNTING.store(false, Ordering::SeqCst);
-    assert_eq!(
-        ALLOCATIONS.load(Ordering::SeqCst),
-        0,
-        "allocations on the hot path"
-    );
+    let ((), allocations) = allocations_during(|| {
+        for k in 10..1010 {
+            cycle(k);
+        }
+    });
+    assert_eq!(allocations, 0, "allocations on the hot path");
     // With logAll on, the same calls do log (and may allocate): the counter saw the difference.
     assert_eq!(
         session.set_debug_logging(true, Some(&["logAll"])),
         Status::Ok
     );
-    COUNTING.store(true, Ordering::SeqCst);
-    cycle(0);
-    COUNTING.store(false, Ordering::SeqCst);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > 0);
+    let ((), logged_allocations) = allocations_during(|| cycle(0));
+    assert!(logged_allocations > 0);
     assert!(!session.log.entries().is_empty());
     assert_eq!(session.get_integers(&steps).unwrap(), [1011]);
 }

@@ -1,53 +1,12 @@
-//! `step` allocates nothing (issue 2: no allocation inside fmi2DoStep): counted with a global
-//! allocator wrapper around a run of steps, at the default and at a long communication step
-//! (many sub-steps, rejections) and on the failure paths.
-//!
-//! This file is the one place in the crate with `unsafe`: implementing `GlobalAlloc` requires it.
-#![allow(unsafe_code)]
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+//! `step` allocates nothing (fmi2DoStep must not allocate): counted on this thread by the
+//! workspace's counting allocator around a run of steps, at the default and at a long
+//! communication step (many sub-steps, rejections) and on the failure paths.
 
 use plant_model::{step, PlantInputs, PlantParams, PlantState, Vec3};
-
-struct CountingAllocator;
-
-thread_local! {
-    // Counted per thread: the harness's and the other tests' threads allocate when they like
-    // (output capture, timers). A const-initialized Cell needs no allocation to access.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_allocation() {
-    // try_with: during thread teardown the slot may be gone; those allocations are not ours.
-    let _ = ALLOCATIONS.try_with(|count| count.set(count.get() + 1));
-}
-
-fn allocations_on_this_thread() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-// SAFETY: every call is forwarded unchanged to the system allocator, which upholds the
-// GlobalAlloc contract; the counter has no effect on the memory handed out.
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_allocation();
-        // SAFETY: same layout contract as our caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: ptr came from System.alloc with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_allocation();
-        // SAFETY: forwarded with the caller's guarantees.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use test_support::{allocations_on_this_thread, CountingAllocator};
 
 #[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
+static ALLOCATOR: CountingAllocator = CountingAllocator;
 
 #[test]
 fn step_does_not_allocate() {

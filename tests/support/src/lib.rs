@@ -1,5 +1,11 @@
 //! What the workspace's tests share. One locator for the repository and its golden data, so that
-//! every reader looks in the same place and a clone of the repository is all a test needs.
+//! every reader looks in the same place and a clone of the repository is all a test needs; and
+//! one counting allocator for the tests that prove a hot path allocates nothing
+//! ([`CountingAllocator`]).
+
+mod allocations;
+
+pub use allocations::{allocations_during, allocations_on_this_thread, CountingAllocator};
 
 use std::path::{Path, PathBuf};
 
