@@ -1,6 +1,6 @@
 //! Criterion micro-benchmarks (`cargo bench -p fmu_benches`; CI runs `-- --test`, one pass of
 //! each). Every FMU figure goes through the C ABI of the packaged `target/fmu/*.fmu` (its `.so`
-//! loaded with libloading, `fmu_benches::fmi`), replaying case 1 from the monolithic loop so that
+//! loaded by `fmu_benches::fmi` on `fmi2_conformance::Api`), replaying case 1 from the monolithic loop so that
 //! a unit sees exactly the states and inputs of the closed loop:
 //!
 //! - `controller/output_evaluation`: fmi2SetReal(q, qd, I) + fmi2GetReal(U), the direct
@@ -28,7 +28,7 @@ use nalgebra::Vector3;
 use plant_fmu::PlantFmu;
 use plant_model::{PlantInputs, PlantState};
 use system_tests::closed_loop::{sampled_step, ClosedLoopSetup};
-use system_tests::scenario::Scenario;
+use system_tests::scenario::{ScalarValue, Scenario};
 
 /// Simulated time replayed (then the instance restarts at t = 0, untimed): the whole of case 1.
 const REPLAY_SECONDS: f64 = 10.0;
@@ -65,7 +65,7 @@ fn plant_at<'a>(fmu: &'a Fmu, replay: &Replay, k: usize) -> Instance<'a> {
         .unwrap_or_else(|e| panic!("{e}"));
     for (name, value) in names.zip(replay.x[k]) {
         instance
-            .set_by_name(&name, value)
+            .set_by_name(&name, ScalarValue::Real(value))
             .unwrap_or_else(|e| panic!("{e}"));
     }
     instance

@@ -1,4 +1,4 @@
-//! Benchmarks of the two FMUs and of the closed loop (issue 6, `BENCHMARKS.md`):
+//! Benchmarks of the two FMUs and of the closed loop (`BENCHMARKS.md`):
 //!
 //! - `benches/fmu_calls.rs` (`cargo bench -p fmu_benches`): criterion micro-benchmarks of the
 //!   exported C functions of the packaged FMUs, and of the pure model functions beside them;
@@ -7,18 +7,22 @@
 //!   callgrind for instruction counts per fmi2DoStep.
 //!
 //! This crate calls C function pointers of dynamically loaded FMUs, so it opts out of the
-//! workspace's `unsafe_code = "deny"` (like `fmi2`, the other crate at the C boundary); every
-//! `unsafe` block is in [`fmi`].
+//! workspace's `unsafe_code = "deny"`; every `unsafe` block is in [`fmi`], whose functions come
+//! from the workspace's one FMI 2.0 importer, `fmi2_conformance::Api`.
 #![allow(unsafe_code)]
 
 pub mod fmi;
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use system_tests::scenario::Scenario;
+use model_description::VariableTable;
+use system_tests::scenario::{assignments, Scenario};
 
 use crate::fmi::{Fmu, Instance};
+
+pub use system_tests::master::{measured, per_joint};
 
 /// The repository root.
 pub fn repo_root() -> PathBuf {
@@ -33,39 +37,16 @@ pub fn packaged_fmu(model_identifier: &str) -> Result<PathBuf, String> {
     system_tests::master::fmu_path(model_identifier)
 }
 
-/// The names of a per-joint variable: `q[1] q[2] q[3]`.
-pub fn per_joint(base: &str) -> Vec<String> {
-    (1..=3).map(|i| format!("{base}[{i}]")).collect()
-}
-
-/// The measured plant outputs, in the order of the controller's inputs.
-pub fn measured() -> Vec<String> {
-    ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect()
-}
-
-/// Applies a scenario section by name through the C ABI (numbers to Real or Integer, booleans
-/// to Boolean; arrays element-wise as `name[i]`).
-pub fn apply_section(
+/// Sets a scenario section on `instance`: the scalars [`assignments`] reads from `entries`
+/// through the unit's variable `table`, each set by the value reference the loaded FMU's own
+/// description gives its name (the FMU may be another build of the same interface).
+pub fn apply_section<M>(
     instance: &mut Instance<'_>,
-    entries: &std::collections::BTreeMap<String, toml::Value>,
+    table: &VariableTable<M>,
+    entries: &BTreeMap<String, toml::Value>,
 ) -> Result<(), String> {
-    fn number(v: &toml::Value) -> Result<f64, String> {
-        match v {
-            toml::Value::Float(x) => Ok(*x),
-            toml::Value::Integer(i) => Ok(*i as f64),
-            toml::Value::Boolean(b) => Ok(f64::from(u8::from(*b))),
-            other => Err(format!("unsupported scenario value `{other}`")),
-        }
-    }
-    for (key, value) in entries {
-        match value {
-            toml::Value::Array(items) => {
-                for (i, item) in items.iter().enumerate() {
-                    instance.set_by_name(&format!("{key}[{}]", i + 1), number(item)?)?;
-                }
-            }
-            scalar => instance.set_by_name(key, number(scalar)?)?,
-        }
+    for assignment in assignments(table, entries)? {
+        instance.set_by_name(&assignment.name, assignment.value)?;
     }
     Ok(())
 }
@@ -92,16 +73,21 @@ impl<'a> ThinLoop<'a> {
         scenario: &Scenario,
         stop_time: f64,
     ) -> Result<Self, String> {
-        let mut p = plant.instantiate("plant")?;
-        let mut c = controller.instantiate("controller")?;
-        for (instance, entries) in [(&mut p, &scenario.plant), (&mut c, &scenario.controller)] {
-            instance.enter_initialization(stop_time)?;
-            apply_section(instance, entries)?;
-            instance.exit_initialization()?;
-        }
+        let mut plant_instance = plant.instantiate("plant")?;
+        let mut controller_instance = controller.instantiate("controller")?;
+        plant_instance.enter_initialization(stop_time)?;
+        apply_section(&mut plant_instance, plant_fmu::table(), &scenario.plant)?;
+        plant_instance.exit_initialization()?;
+        controller_instance.enter_initialization(stop_time)?;
+        apply_section(
+            &mut controller_instance,
+            controller_fmu::table(),
+            &scenario.controller,
+        )?;
+        controller_instance.exit_initialization()?;
         Ok(ThinLoop {
-            plant: p,
-            controller: c,
+            plant: plant_instance,
+            controller: controller_instance,
             plant_outputs: plant.reals(&measured())?,
             controller_inputs: controller.reals(&measured())?,
             controller_u: controller.reals(&per_joint("U"))?,

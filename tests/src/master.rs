@@ -123,6 +123,12 @@ pub fn per_joint(base: &str) -> Vec<String> {
     (1..=3).map(|i| format!("{base}[{i}]")).collect()
 }
 
+/// The plant outputs the controller measures, in the order of the controller's inputs:
+/// q, q̇, I per joint.
+pub fn measured() -> Vec<String> {
+    ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect()
+}
+
 /// The result of a co-simulation: q at every recorded point, U held over the following step.
 #[derive(Clone, Debug, Default)]
 pub struct Trajectory {
@@ -153,7 +159,7 @@ impl ClosedLoop {
     ) -> Result<Self, String> {
         let mut p = plant.instantiate("plant")?;
         let mut c = controller.instantiate("controller")?;
-        let measured: Vec<String> = ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect();
+        let measured = measured();
         let plant_assignments = assignments(plant_fmu::table(), &scenario.plant)?;
         let controller_assignments = assignments(controller_fmu::table(), &scenario.controller)?;
         for (unit, instance, entries) in [

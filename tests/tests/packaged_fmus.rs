@@ -11,7 +11,7 @@ use system_tests::closed_loop::{
     continuous_settings, run_continuous, run_sampled, ClosedLoopSetup, Record,
 };
 use system_tests::golden::Golden;
-use system_tests::master::{per_joint, run_cosimulation, Ordering, Trajectory, Unit};
+use system_tests::master::{measured, per_joint, run_cosimulation, Ordering, Trajectory, Unit};
 use system_tests::scenario::Scenario;
 
 fn units() -> (Unit, Unit) {
@@ -265,8 +265,7 @@ fn controller_fmu_at_t0_of_case1_reproduces_the_golden_first_row() {
         .expect("setup");
     instance.enter_initialization_mode().expect("enter");
     instance.exit_initialization_mode().expect("exit");
-    let measured: Vec<String> = ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect();
-    let inputs = controller.real_references(&measured).expect("inputs");
+    let inputs = controller.real_references(&measured()).expect("inputs");
     let case1_state = [-1.8, 0.8, -0.6, 0.0, 0.0, 0.0, 0.1, 0.1, 0.1];
     instance
         .set_real(&inputs, &case1_state)

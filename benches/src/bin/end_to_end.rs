@@ -467,7 +467,7 @@ impl Bench {
                 "(b) compiled master (Rust, thin importer), our FMUs",
                 packaged_fmu("fmu_plant"),
                 packaged_fmu("fmu_controller"),
-                "libloading, fn pointers; GetReal 9, SetReal 9, GetReal 3, SetReal 3, 2 DoStep",
+                "fmi2_conformance::Api fn pointers; GetReal 9, SetReal 9, GetReal 3, SetReal 3, 2 DoStep",
             ));
         }
         if self.wanted("b-fmi") {

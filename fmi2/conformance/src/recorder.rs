@@ -146,7 +146,18 @@ impl Default for LogRecorder {
 }
 
 impl LogRecorder {
+    /// A recorder whose callbacks offer no memory functions (the suite checks that an FMU
+    /// declaring canNotUseMemoryManagementFunctions needs none).
     pub fn new() -> Self {
+        Self::with_memory_functions(None, None)
+    }
+
+    /// A recorder whose callbacks also offer `allocate` and `free`, as a general-purpose master
+    /// does for FMUs that use them.
+    pub fn with_memory_functions(
+        allocate: sys::fmi2CallbackAllocateMemory,
+        free: sys::fmi2CallbackFreeMemory,
+    ) -> Self {
         let records = Box::new(Records {
             entries: Mutex::new(Vec::new()),
         });
@@ -156,8 +167,8 @@ impl LogRecorder {
         });
         let callbacks = Box::new(sys::fmi2CallbackFunctions {
             logger: Some(conformance_logger_for_fmi2),
-            allocateMemory: None,
-            freeMemory: None,
+            allocateMemory: allocate,
+            freeMemory: free,
             stepFinished: None,
             componentEnvironment: &mut *environment as *mut Environment as *mut c_void,
         });
@@ -168,9 +179,9 @@ impl LogRecorder {
         }
     }
 
-    /// The callbacks to pass to fmi2Instantiate: this logger, its environment, no memory
-    /// functions (canNotUseMemoryManagementFunctions), no stepFinished. They stay valid as long
-    /// as the recorder.
+    /// The callbacks to pass to fmi2Instantiate: this logger, its environment, the memory
+    /// functions given at construction (none from [`LogRecorder::new`]), no stepFinished. They
+    /// stay valid as long as the recorder, and moving the recorder does not move them.
     pub fn callbacks(&self) -> *const sys::fmi2CallbackFunctions {
         &*self.callbacks
     }
