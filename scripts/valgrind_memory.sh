@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Memory check of the shipped FMUs (issue 5, Robustness item 8). Runs the harness
+# Memory check of the shipped FMUs. Runs the harness
 # tests/src/bin/memory_loop.rs (instantiate / set up / initialize / step / get-set FMU state /
 # serialize-deserialize / refused calls / a failed computation / terminate / reset / free, in a
 # loop, for both FMUs of target/fmu) under valgrind memcheck, and fails on any definitely or

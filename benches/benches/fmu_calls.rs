@@ -137,7 +137,7 @@ fn controller_benches(c: &mut Criterion, replay: &Replay) {
 
     // Output evaluation at t_k along the closed loop: SetReal marks the outputs stale, GetReal
     // recomputes them. The fmi2DoStep that moves to t_k+1 is outside the timed part (each
-    // evaluation is timed on its own: ~20 ns of clock reads included).
+    // evaluation is timed on its own, so its figure includes two clock reads).
     let mut cursor = Cursor::new(&fmu, "controller", end, 1);
     let mut u = [0.0; 3];
     group.bench_function("output_evaluation", |b| {

@@ -17,7 +17,7 @@ Rows (each times only the stepping loop, set-up excluded, like the compiled rows
 ``numba``                  the numba sampled loop (benches/python/numba_loop.py), compile excluded
 ``libcosim``, ``ecos``, ``container``
                            the interoperability masters, through ``tests/python/interop_tools.py``
-                           (the interop issue's runners; they record every step with their own
+                           (the interoperability runners; they record every step with their own
                            observers). Skipped with the reason when that module or its master is
                            not available.
 
@@ -149,7 +149,7 @@ def numba_row(stop_time: float):
 def interop(master: str, plant: Path, controller: Path, stop_time: float):
     sys.path.insert(0, str(REPO / "tests" / "python"))
     try:
-        import interop_tools  # the interop issue's runners (tests/python/interop_tools.py)
+        import interop_tools  # the interoperability runners (tests/python/interop_tools.py)
     except Exception as e:  # noqa: BLE001 - any import problem is a skip with its reason
         return None, f"tests/python/interop_tools.py not importable: {e}"
     runner = {"libcosim": "run_libcosim", "ecos": "run_ecos"}.get(master)

@@ -1,10 +1,10 @@
 """The sampled closed loop of case 1 written with numba: what a numerically minded user writes
-instead of FMUs (issue 6, row (f) of BENCHMARKS.md).
+instead of FMUs (row (f) of BENCHMARKS.md).
 
 A line-by-line port of the Rust monolithic sampled loop (``system_tests::closed_loop::
 sampled_step``), with the same zero-order hold and the same numerics:
 
-* plant (``fmu_plant/model/src``): ``dynamics.rs`` (M, C q̇, G of MODEL.md 1.1, motors 1.2),
+* plant (``fmu_plant/model/src``): ``dynamics.rs`` (M, C q̇, G of docs/model.md §1.1, motors §1.2),
   ``disturbances.rs`` (d_r, d_a, f of 1.3), ``step.rs`` + ``integrator.rs`` (Dormand–Prince
   5(4), rtol = atol = 1e-10, max_substep = 1e-3, the same step-size controller: first sub-step
   min(h, max_substep), factor clamp(0.9 err^-1/5, 0.2, 5), no growth after a rejection, last
@@ -14,7 +14,7 @@ sampled_step``), with the same zero-order hold and the same numerics:
   barrier trigonometry), ``rbf.rs`` (the 4-exponential recurrence), ``adaptation.rs``
   (ExactHold: the exact solution of eq. (24) with e2, e3, h1, h2 held).
 
-Case-1 parameters are the FMU defaults (MODEL.md 2.8, section 3), set in :func:`case1`.
+Case-1 parameters are the FMU defaults (docs/model.md §2.8 and §3), set in :func:`case1`.
 ``tests/python/test_numba_loop.py`` checks the trajectory against the Rust sampled loop's CSV
 (1e-6 in q). Run ``python benches/python/numba_loop.py`` for a timing of case 1.
 """

@@ -2,7 +2,7 @@
 //!
 //! - `benches/fmu_calls.rs` (`cargo bench -p fmu_benches`): criterion micro-benchmarks of the
 //!   exported C functions of the packaged FMUs, and of the pure model functions beside them;
-//! - `src/bin/end_to_end.rs`: case 1 through every master side by side;
+//! - `src/bin/end_to_end/`: case 1 through every master side by side;
 //! - `src/bin/callgrind_steps.rs`: the harness `scripts/callgrind_counts.sh` runs under
 //!   callgrind for instruction counts per fmi2DoStep.
 //!

@@ -1,4 +1,4 @@
-//! Concurrency (issue 5, Robustness item 7): many instances of both shipped FMUs stepped in
+//! Concurrency: many instances of both shipped FMUs stepped in
 //! parallel threads give bit-identical results to the same runs one after the other.
 //!
 //! 8 threads, each running 2 closed loops of case 1 over 0.2 s (h = 1e-4, 2000 steps)

@@ -1,4 +1,4 @@
-//! Random call-sequence fuzzing of both shipped FMUs (issue 5, Robustness item 6).
+//! Random call-sequence fuzzing of both shipped FMUs.
 //!
 //! Thousands of random sequences of FMI 2.0 calls with random arguments: value references
 //! valid, unknown and `u32::MAX`; values finite, NaN, ±inf, huge, tiny, −0; communication points

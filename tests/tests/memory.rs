@@ -1,4 +1,4 @@
-//! Memory of the shipped FMUs (issue 5, Robustness item 8), through the harness
+//! Memory of the shipped FMUs, through the harness
 //! `src/bin/memory_loop.rs` (the whole life of an instance of both FMUs, in a loop):
 //!
 //! - under valgrind memcheck: no definitely or indirectly lost bytes, no invalid read or write

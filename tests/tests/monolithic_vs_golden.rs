@@ -115,8 +115,8 @@ fn continuous_loop_matches_the_golden_continuous_run() {
     // Both are tight-tolerance integrations of the same ODE: the golden one Radau at rtol 1e-8
     // (cross-checked with DOP853 to 1.8e-9 in q), ours Dormand–Prince at rtol 1e-11. Their
     // difference is then set by the golden run's own error: allow 1e-8 in q (5 times the
-    // golden cross-check; measured 2.2e-10) and 1e-5 V in U (measured 1.4e-7: U amplifies q
-    // errors by the loop gain, up to ~1e3 V/rad through K_N e2 and the barrier terms).
+    // golden cross-check) and 1e-5 V in U (U amplifies q errors by the loop gain, up to
+    // ~1e3 V/rad through K_N e2 and the barrier terms).
     let golden = Golden::load("case1_continuous.csv.gz").expect("golden data");
     let record = run_continuous(&case1(), 1e-3, &continuous_settings());
     assert!(record.failure.is_none(), "{:?}", record.failure);

@@ -165,9 +165,9 @@ fn case1_through_the_fmus_with_euler_adaptation_matches_the_golden_cosimulation(
 fn cosimulation_converges_to_the_continuous_loop_at_first_order() {
     // Zero-order hold of U over h: the co-simulation's error against the continuous loop is
     // O(h) + O(h²). Halving h must divide the error by about 2: each ratio within [1.7, 2.5]
-    // (measured 2.07/2.44 at the coarsest pair, where the O(h²) term still shows after 2 s,
-    // falling to 1.98/2.06 at the finest), and the finest ratio within [1.8, 2.2]. h = 2e-4 is
-    // left out: too close to the stability limit of docs/model.md §4 to be in the asymptotic range.
+    // (above 2 at the coarser pairs, where the O(h²) term still shows after 2 s), and the
+    // finest ratio within [1.8, 2.2]. h = 2e-4 is left out: too close to the stability limit of
+    // docs/model.md §4 to be in the asymptotic range.
     let (plant, controller) = units();
     let case1 = scenario("case1");
     let reference = continuous("case1");

@@ -2,7 +2,7 @@
 without this project would write (BENCHMARKS.md row (e)). Built by ``pythonfmu build -f
 PyController.py`` (benches/python/e2e.py does it into target/fmu_benches/).
 
-Same equations and case-1 parameters as ``controller_model`` (MODEL.md section 2): built-in
+Same equations and case-1 parameters as ``controller_model`` (docs/model.md §2): built-in
 reference and bounds of eq. (33), tangent barrier (6), virtual velocity (10) in its 0/0-free
 form, desired current (16)-(17), voltage (20)-(21) with smooth saturation, RBF networks with
 the direct formula h_j = exp(-|Z - c_j|^2/psi^2), and the adaptation laws (24) advanced over a

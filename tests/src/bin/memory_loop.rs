@@ -1,4 +1,4 @@
-//! The memory harness of issue 5 (Robustness item 8): the whole life of an instance, over and
+//! The memory harness: the whole life of an instance, over and
 //! over, for both shipped FMUs (`binaries/linux64/<id>.so` of `target/fmu/<id>.fmu`):
 //!
 //! instantiate (and a refused instantiate) / debug logging / setup / initialize with a parameter
