@@ -294,7 +294,7 @@ impl Bench {
                 "(b) compiled master, hand-written C FMUs (reference)",
                 mock(|m| &m.model_plant),
                 mock(|m| &m.model_controller),
-                "cosim/mock_model.c: RK4 1e-5 s sub-steps, Euler adaptation, gcc -O2",
+                "tests/python/mocks (model): RK4 1e-5 s sub-steps, exact-hold adaptation, gcc -O2",
             ));
         }
         let pythonfmu = if wanted("e-") {
