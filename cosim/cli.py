@@ -7,6 +7,9 @@ Subcommands:
            model descriptions, then every value against the FMUs themselves (throw-away
            instances, initialized and exchanged once at t = 0); run nothing.
 
+Both run the FMI 2.0 FMUs (target/fmu/) or, with ``--fmi 3``, the FMI 3.0 ones
+(target/fmu/fmi3/, ``cosim.driver3``): same scenarios, same outputs.
+
 Exit status: 0 when every run completed (``check``: every scenario accepted), 1 when an FMU
 stopped a run or refused a value (the run's outputs are still written), 2 for a bad command
 line, a bad scenario, missing or unusable FMUs, or an output folder that cannot be written.
@@ -20,12 +23,12 @@ import sys
 from pathlib import Path
 
 from . import claims as claims_mod
-from .driver import ORDERINGS, plan_run, read_descriptions, run
+from .driver import ORDERINGS, plan_run
 from .modeldesc import FmuFileError
 from .outputs import write_case_outputs
-from .probe import check_with_fmus
 from .scenario import (BUILTIN_CASES, Scenario, ScenarioError, apply_set, builtin_scenario, load_scenario, resolve,
                        with_default_experiment)
+from .standards import STANDARDS
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_FMU_DIR = REPO_ROOT / "target" / "fmu"
@@ -71,6 +74,21 @@ def positive_int(text: str) -> int:
     return n
 
 
+def fmi_version(text: str) -> int:
+    """argparse type: 2 or 3 (also written 2.0, 3.0)."""
+    version = {"2": 2, "2.0": 2, "3": 3, "3.0": 3}.get(text.strip())
+    if version is None:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not an FMI version this driver runs: give 2 (FMI 2.0) or 3 (FMI 3.0)")
+    return version
+
+
+def add_fmi_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--fmi", type=fmi_version, default=2, metavar="{2,3}",
+                   help="FMI standard of the FMUs: 2 (FMI 2.0, default) or 3 (FMI 3.0, from target/fmu/fmi3 "
+                        "unless --fmu-dir)")
+
+
 def add_scenario_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--case", choices=[*BUILTIN_CASES, "all"], default=None,
                    help="built-in case study (default: all, unless --scenario is given)")
@@ -80,18 +98,22 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--step-size", type=positive_seconds,
                    help="communication step h in s (same as --set step_size=H)")
     p.add_argument("--stop-time", type=positive_seconds, help="stop time in s (same as --set stop_time=T)")
-    p.add_argument("--fmu-dir", type=Path, default=DEFAULT_FMU_DIR,
-                   help=f"folder with fmu_plant.fmu and fmu_controller.fmu (default {DEFAULT_FMU_DIR})")
+    p.add_argument("--fmu-dir", type=Path, default=None,
+                   help=f"folder with fmu_plant.fmu and fmu_controller.fmu (default {DEFAULT_FMU_DIR}, "
+                        f"with --fmi 3 {STANDARDS[3].fmu_dir})")
 
 
-def fmu_paths(fmu_dir: Path) -> tuple[Path, Path]:
-    plant, ctrl = fmu_dir / "fmu_plant.fmu", fmu_dir / "fmu_controller.fmu"
+def fmu_paths(fmu_dir: Path | None, fmi: int = 2) -> tuple[Path, Path]:
+    """The two FMUs in ``fmu_dir`` (None: where `cargo fmu` writes those of standard ``fmi``)."""
+    folder = STANDARDS[fmi].fmu_dir if fmu_dir is None else fmu_dir
+    plant, ctrl = folder / "fmu_plant.fmu", folder / "fmu_controller.fmu"
     missing = [p for p in (plant, ctrl) if not p.is_file()]
     if missing:
+        built = STANDARDS[fmi].fmu_dir.relative_to(REPO_ROOT)
         raise FileNotFoundError(
-            "FMU(s) not found: " + ", ".join(str(p) for p in missing)
-            + f"\nBuild them first: run `cargo fmu` in {REPO_ROOT} (it writes target/fmu/fmu_plant.fmu and "
-              "target/fmu/fmu_controller.fmu), or point --fmu-dir at a folder holding both."
+            f"{STANDARDS[fmi].label} FMU(s) not found: " + ", ".join(str(p) for p in missing)
+            + f"\nBuild them first: run `cargo fmu` in {REPO_ROOT} (it writes {built}/fmu_plant.fmu and "
+              f"{built}/fmu_controller.fmu), or point --fmu-dir at a folder holding both."
         )
     return plant, ctrl
 
@@ -123,8 +145,9 @@ def checked_scenarios(args: argparse.Namespace) -> tuple[Path, Path, list[Scenar
     """FMU paths and scenarios, every scenario checked against the descriptions (names, types),
     given the FMUs' default experiment where it sets none, and its schedule planned (its rows
     fit in memory)."""
-    plant, ctrl = fmu_paths(args.fmu_dir)
-    descriptions = read_descriptions(plant, ctrl)
+    standard = STANDARDS[getattr(args, "fmi", 2)]
+    plant, ctrl = fmu_paths(args.fmu_dir, standard.version)
+    descriptions = standard.read_descriptions(plant, ctrl)
     scenarios = [with_default_experiment(sc, descriptions) for sc in scenarios_from_args(args)]
     for sc in scenarios:
         resolve(sc, descriptions)
@@ -139,13 +162,14 @@ def checked_scenarios(args: argparse.Namespace) -> tuple[Path, Path, list[Scenar
 
 def cmd_check(args: argparse.Namespace) -> int:
     plant, ctrl, scenarios = checked_scenarios(args)
-    descriptions = read_descriptions(plant, ctrl)
+    standard = STANDARDS[args.fmi]
+    descriptions = standard.read_descriptions(plant, ctrl)
     status = EXIT_OK
     for sc in scenarios:
         settings = resolve(sc, descriptions)
         n = sum(len(v) for v in settings.values())
         head = f"{sc.name} ({sc.source}; stop_time {sc.stop_time:g} s, h = {sc.step_size:g} s, {n} parameter(s) set)"
-        result = check_with_fmus(plant, ctrl, sc)
+        result = standard.check_with_fmus(plant, ctrl, sc)
         if result.ok:
             U = ", ".join(f"{result.outputs['controller'][f'U[{j}]']:.4g}" for j in (1, 2, 3))
             print(f"{sc.name}: OK, the FMUs accept it: {head}; U(0) = [{U}] V")
@@ -169,10 +193,13 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise OSError(f"cannot create the output folder {out}: {e.strerror or e}") from None
     case_claims = []
     failed = False
+    standard = STANDARDS[args.fmi]
     for sc in scenarios:
         if not args.quiet:
-            print(f"running {sc.name}: {sc.stop_time:g} s at h = {sc.step_size:g} s ({args.ordering}) ...", file=sys.stderr)
-        res = run(plant, ctrl, sc, ordering=args.ordering, record_every=args.record_every, progress=not args.quiet)
+            print(f"running {sc.name}: {sc.stop_time:g} s at h = {sc.step_size:g} s "
+                  f"({standard.label}, {args.ordering}) ...", file=sys.stderr)
+        res = standard.run(plant, ctrl, sc, ordering=args.ordering, record_every=args.record_every,
+                           progress=not args.quiet)
         print(res.summary())
         failed |= not res.ok
         write_case_outputs(res, out / sc.name, args.csv_interval, figures=not args.no_figures, scenario=sc)
@@ -191,6 +218,7 @@ def parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="cmd", required=True)
     pr = sub.add_parser("run", help="co-simulate and write figures, CSVs and the claims summary")
     add_scenario_options(pr)
+    add_fmi_option(pr)
     pr.add_argument("--ordering", choices=ORDERINGS, default="gauss-seidel",
                     help="exchange order at each communication point (default gauss-seidel, INTERFACE.md)")
     pr.add_argument("--out", default="out", help="output folder (default out/)")
@@ -203,6 +231,7 @@ def parser() -> argparse.ArgumentParser:
     pr.set_defaults(func=cmd_run)
     pc = sub.add_parser("check", help="check scenarios against the FMUs without running them")
     add_scenario_options(pc)
+    add_fmi_option(pc)
     pc.set_defaults(func=cmd_check)
     return ap
 
