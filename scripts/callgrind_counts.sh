@@ -11,7 +11,9 @@
 # into each FMU's exported functions, told apart by the callee's object):
 #   - instructions per fmi2DoStep of each FMU, and per fmi2GetReal / fmi2SetReal call;
 #   - instructions per communication step of the whole loop, (Ir(STEPS) - Ir(0)) / STEPS,
-#     and the share of them spent in libm.
+#     and the share of them spent in libm;
+#   - the same subtraction for the monolithic sampled loop (the same model code without FMI,
+#     callgrind_steps --monolithic), and the ratio of the two loops.
 # The counts are of the exported functions, which keep their names in the dynamic symbol table
 # of the stripped binaries that cargo fmu ships. For names inside the FMUs (callgrind_annotate),
 # package unstripped copies and count those:
@@ -42,19 +44,27 @@ for n in 0 "$steps"; do
         >"$out/stdout.$n" 2>"$out/valgrind.$n" || { cat "$out/valgrind.$n" >&2; exit 1; }
 done
 
+for n in 0 "$steps"; do
+    valgrind --tool=callgrind --callgrind-out-file="$out/mono.$n" "$harness" --steps "$n" --monolithic \
+        >"$out/stdout.mono.$n" 2>"$out/valgrind.mono.$n" || { cat "$out/valgrind.mono.$n" >&2; exit 1; }
+done
+
 total() { awk '/^(summary|totals):/ { print $2; exit }' "$1"; }
 base="$(total "$out/cg.0")"
 full="$(total "$out/cg.$steps")"
+mono_base="$(total "$out/mono.0")"
+mono_full="$(total "$out/mono.$steps")"
 
 # Per-call inclusive counts from callgrind's call records: every call from the harness into an
 # FMU object's exported fmi2* function, with its call count and inclusive instructions (the two
 # FMUs export the same names, so calls are told apart by the callee's object).
-python3 - "$out/cg.$steps" "$steps" "$base" "$full" <<'PY'
+python3 - "$out/cg.$steps" "$steps" "$base" "$full" "$mono_base" "$mono_full" <<'PY'
 import re
 import sys
 from collections import defaultdict
 
 path, steps, base, full = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+mono_base, mono_full = int(sys.argv[5]), int(sys.argv[6])
 names = {"ob": {}, "fn": {}, "fl": {}}
 space = {"ob": "ob", "cob": "ob", "fn": "fn", "cfn": "fn", "fl": "fl", "fi": "fl", "fe": "fl",
          "cfi": "fl", "cfl": "fl"}
@@ -123,5 +133,9 @@ per_step = (full - base) // steps
 print(f"{'both FMUs, per communication step':<34} {'':>8} {fmu_total // steps:>18}")
 print(f"{'whole loop, per communication step':<34} {'':>8} {per_step:>18}")
 print(f"{'  of which in libm':<34} {'':>8} {100 * libm / (full - base):>17.1f}%")
-print(f"(Ir of the baseline run with 0 steps: {base}; with {steps} steps: {full})")
+mono_per_step = (mono_full - mono_base) // steps
+print(f"{'monolithic sampled loop, per step':<34} {'':>8} {mono_per_step:>18}")
+print(f"{'FMU loop / monolithic loop':<34} {'':>8} {per_step / mono_per_step:>18.3f}")
+print(f"(Ir of the baseline run with 0 steps: {base}; with {steps} steps: {full}; monolithic: "
+      f"{mono_base} and {mono_full})")
 PY

@@ -27,6 +27,7 @@ use fmu_benches::{measured, packaged_fmu, per_joint, Replay};
 use nalgebra::Vector3;
 use plant_fmu::PlantFmu;
 use plant_model::{PlantInputs, PlantState};
+use controller_model::HoldFactors;
 use system_tests::closed_loop::{sampled_step, ClosedLoopSetup};
 use system_tests::scenario::{ScalarValue, Scenario};
 
@@ -324,6 +325,7 @@ fn pure_benches(c: &mut Criterion, replay: &Replay) {
     let mut plant_state = setup.plant.state;
     let mut adaptive = setup.controller.adaptive;
     let mut k = 0usize;
+    let hold = HoldFactors::new(&setup.controller.params, setup.step_size);
     group.bench_function("sampled_step", |b| {
         b.iter(|| {
             if k >= end {
@@ -333,6 +335,7 @@ fn pure_benches(c: &mut Criterion, replay: &Replay) {
             }
             let out = sampled_step(
                 &setup,
+                &hold,
                 k as f64 * setup.step_size,
                 &mut plant_state,
                 &mut adaptive,

@@ -266,6 +266,7 @@ impl<M: FmuModel> Instance<M> {
     // ---- values ----------------------------------------------------------------------------
 
     /// The variable, its element and its FMI 2.0 scalar behind value reference `vr`.
+    #[inline]
     fn lookup(
         &self,
         base: BaseType,
@@ -274,11 +275,7 @@ impl<M: FmuModel> Instance<M> {
         let table = M::table();
         match table.fmi2().lookup(base, vr) {
             Some(scalar) => Ok((&table.variables()[scalar.variable], scalar)),
-            None => refused(format!(
-                "value reference {vr} is not a{} {base:?} variable of {}",
-                if base == BaseType::Integer { "n" } else { "" },
-                table.info.model_identifier
-            )),
+            None => Err(unknown_reference(base, vr, table.info.model_identifier)),
         }
     }
 
@@ -394,4 +391,13 @@ pub(crate) fn illegal_call_message(function: Function, state: State) -> String {
         _ => "",
     };
     format!("{function}: illegal call in state {state}{why}")
+}
+
+/// The refusal of a value reference that names no variable of `base`.
+#[cold]
+fn unknown_reference(base: BaseType, vr: u32, model_identifier: &str) -> Fault {
+    Fault::Refused(format!(
+        "value reference {vr} is not a{} {base:?} variable of {model_identifier}",
+        if base == BaseType::Integer { "n" } else { "" },
+    ))
 }

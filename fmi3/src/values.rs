@@ -32,7 +32,7 @@ impl ValueKind for Float64 {
         value: f64,
     ) -> Result<(), String> {
         match &variable.value {
-            Value::Real { rule, .. } => rule.of(element).violation(name, value).map_or(Ok(()), Err),
+            Value::Real { rule, .. } => rule.of(element).check(name, value),
             _ => Ok(()),
         }
     }

@@ -25,9 +25,38 @@ pub enum Rule {
 }
 
 impl Rule {
+    /// Whether `value` satisfies the rule: the check of every fmi*SetFloat64/fmi2SetReal, kept
+    /// small so that it inlines; [`Rule::violation`] words a failure.
+    #[inline]
+    pub fn admits(self, value: f64) -> bool {
+        value.is_finite()
+            && match self {
+                Rule::Finite => true,
+                Rule::Positive => value > 0.0,
+                Rule::NonNegative => value >= 0.0,
+                Rule::AbsBelow { bound, .. } => value.abs() < bound,
+                Rule::Within { min, max } => (min..=max).contains(&value),
+            }
+    }
+
+    /// `Ok` when `value` satisfies the rule, else what the rule requires, in words (see
+    /// [`Rule::violation`]).
+    #[inline]
+    pub fn check(self, variable: &str, value: f64) -> Result<(), String> {
+        if self.admits(value) {
+            Ok(())
+        } else {
+            Err(self.violation(variable, value).unwrap_or_default())
+        }
+    }
+
     /// `None` when `value` satisfies the rule, else what the rule requires, in words, naming
     /// `variable` where the words need it (`"must be > 0"`, `"abs(q0[2]) must be < pi/2 - …"`).
+    #[cold]
     pub fn violation(self, variable: &str, value: f64) -> Option<String> {
+        if self.admits(value) {
+            return None;
+        }
         if !value.is_finite() {
             return Some(match self {
                 Rule::Finite => "must be finite".to_owned(),
@@ -46,11 +75,8 @@ impl Rule {
         }
         match self {
             Rule::Finite => None,
-            Rule::Positive if value > 0.0 => None,
             Rule::Positive => Some("must be > 0".to_owned()),
-            Rule::NonNegative if value >= 0.0 => None,
             Rule::NonNegative => Some("must be >= 0".to_owned()),
-            Rule::AbsBelow { bound, .. } if value.abs() < bound => None,
             Rule::AbsBelow {
                 bound,
                 bound_text,
@@ -70,7 +96,6 @@ impl Rule {
                     "abs({variable}) must be < {bound_text}{value_text}{reason_text}"
                 ))
             }
-            Rule::Within { min, max } if (min..=max).contains(&value) => None,
             Rule::Within { min, max } => Some(format!(
                 "must be in [{}, {}]",
                 format_real_short(min),

@@ -110,6 +110,7 @@ pub enum PerElement<T> {
 
 impl<T: Copy + PartialEq> PerElement<T> {
     /// The property of element `element` (0-based).
+    #[inline]
     pub fn of(&self, element: usize) -> T {
         match self {
             PerElement::Same(value) => *value,

@@ -13,8 +13,8 @@
 
 use controller_fmu::ControllerFmu;
 use controller_model::{
-    adaptation_rates, advance_adaptation, evaluate, reference_in_use, AdaptiveState,
-    ControllerOutput, Measurement, Weights, N_JOINTS, N_NODES,
+    adaptation_rates, advance_adaptation_held, evaluate, reference_in_use, AdaptiveState,
+    ControllerOutput, HoldFactors, Measurement, Weights, N_JOINTS, N_NODES,
 };
 use nalgebra::SVector;
 use plant_fmu::PlantFmu;
@@ -81,9 +81,12 @@ fn measurement(x: &PlantState) -> Measurement {
 }
 
 /// One communication step of the sampled loop from t_k: returns the controller's outputs at
-/// t_k and advances the plant state and adaptive states to t_k + h in place.
+/// t_k and advances the plant state and adaptive states to t_k + h in place, with the hold
+/// factors of h (`HoldFactors::new(&setup.controller.params, setup.step_size)`, computed once
+/// per run as the controller FMU keeps them).
 pub fn sampled_step(
     setup: &ClosedLoopSetup,
+    hold: &HoldFactors,
     time: f64,
     plant: &mut PlantState,
     adaptive: &mut AdaptiveState,
@@ -98,7 +101,7 @@ pub fn sampled_step(
     };
     *plant = step(&setup.plant.params, time, setup.step_size, plant, &inputs)
         .map_err(|e| e.to_string())?;
-    *adaptive = advance_adaptation(params, adaptive, &output, setup.step_size);
+    *adaptive = advance_adaptation_held(params, adaptive, &output, setup.step_size, hold);
     Ok(output)
 }
 
@@ -108,6 +111,7 @@ pub fn run_sampled(setup: &ClosedLoopSetup, record_every: usize) -> Record {
     let steps = (setup.stop_time / setup.step_size).round() as usize;
     let mut plant = setup.plant.state;
     let mut adaptive = setup.controller.adaptive;
+    let hold = HoldFactors::new(&setup.controller.params, setup.step_size);
     let mut record = Record::default();
     record.samples.reserve(steps / record_every.max(1) + 2);
     for k in 0..=steps {
@@ -123,7 +127,7 @@ pub fn run_sampled(setup: &ClosedLoopSetup, record_every: usize) -> Record {
             }
             break;
         }
-        match sampled_step(setup, time, &mut plant, &mut adaptive) {
+        match sampled_step(setup, &hold, time, &mut plant, &mut adaptive) {
             Ok(output) => {
                 if k % record_every.max(1) == 0 {
                     push(&mut record, time, &before.0, &before.1, output);

@@ -1,19 +1,23 @@
 //! The harness `scripts/callgrind_counts.sh` runs under `valgrind --tool=callgrind`: case 1's
 //! closed loop over the packaged FMUs' C ABI (the thin master of `fmu_benches::ThinLoop`) for
 //! `--steps N` communication steps (0 for the baseline run). Prints the number of calls of each
-//! exported function it made, so that per-call instruction counts can be formed.
+//! exported function it made, so that per-call instruction counts can be formed. With
+//! `--monolithic`, the same steps of the monolithic sampled loop instead
+//! (`system_tests::closed_loop::run_sampled`, the same model code without FMI).
 //!
-//!     callgrind_steps --steps N [--fmu-dir DIR]     (default: target/fmu)
+//!     callgrind_steps --steps N [--fmu-dir DIR] [--monolithic]     (default: target/fmu)
 
 use std::process::ExitCode;
 
 use fmu_benches::fmi::Fmu;
 use fmu_benches::{packaged_fmu, ThinLoop};
+use system_tests::closed_loop::{run_sampled, ClosedLoopSetup};
 use system_tests::scenario::Scenario;
 
 fn run() -> Result<(), String> {
     let mut steps = 100_000usize;
     let mut fmu_dir = None;
+    let mut monolithic = false;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -29,11 +33,22 @@ fn run() -> Result<(), String> {
                     args.next().ok_or("--fmu-dir needs a value")?,
                 ))
             }
+            "--monolithic" => monolithic = true,
             other => return Err(format!("unknown argument `{other}`")),
         }
     }
     let scenario = Scenario::builtin("case1")?;
     let h = scenario.step_size;
+    if monolithic {
+        let mut setup = ClosedLoopSetup::from_scenario(&scenario)?;
+        setup.stop_time = steps as f64 * h;
+        let record = run_sampled(&setup, usize::MAX);
+        if let Some(failure) = record.failure {
+            return Err(failure);
+        }
+        println!("steps {steps}: monolithic sampled loop");
+        return Ok(());
+    }
     let stop = (steps as f64 * h).max(h);
     let path = |id: &str| match &fmu_dir {
         Some(dir) => Ok(dir.join(format!("{id}.fmu"))),

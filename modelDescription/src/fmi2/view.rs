@@ -74,6 +74,7 @@ impl Fmi2View {
     }
 
     /// The scalar of base type `base` with value reference `vr`, if there is one.
+    #[inline]
     pub fn lookup(&self, base: BaseType, vr: u32) -> Option<&Fmi2Scalar> {
         let positions = &self.by_reference[base_index(base)];
         let position = *positions.get(usize::try_from(vr).ok()?)?;
