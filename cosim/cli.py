@@ -6,10 +6,14 @@ Subcommands:
 ``check``  check a scenario (file, --case, --set) against the FMUs: names and types against the
            model descriptions, then every value against the FMUs themselves (throw-away
            instances, initialized and exchanged once at t = 0); run nothing.
+``montecarlo``  thousands of closed loops of one base scenario with uncertain parameters
+           (``--uncertainty``), on a local or an existing Dask cluster (``cosim.montecarlo``).
 
-Exit status: 0 when every run completed (``check``: every scenario accepted), 1 when an FMU
-stopped a run or refused a value (the run's outputs are still written), 2 for a bad command
-line, a bad scenario, missing or unusable FMUs, or an output folder that cannot be written.
+Exit status: 0 when every run completed (``check``: every scenario accepted; ``montecarlo``: every
+run has its row, failed runs included), 1 when an FMU stopped a run or refused a value (the
+run's outputs are still written; ``montecarlo``: some runs were lost to dying workers, resume
+to compute them), 2 for a bad command line, a bad scenario or uncertainty file, missing or
+unusable FMUs, an unreachable cluster, or an output folder that cannot be written.
 """
 
 from __future__ import annotations
@@ -68,6 +72,17 @@ def positive_int(text: str) -> int:
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
     if n < 1:
         raise argparse.ArgumentTypeError(f"{text!r}: must be at least 1")
+    return n
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: must be at least 0")
     return n
 
 
@@ -204,6 +219,16 @@ def parser() -> argparse.ArgumentParser:
     pc = sub.add_parser("check", help="check scenarios against the FMUs without running them")
     add_scenario_options(pc)
     pc.set_defaults(func=cmd_check)
+    from .montecarlo import command as montecarlo
+
+    pm = sub.add_parser("montecarlo", help="closed loops over uncertain parameters, on Dask (cosim.montecarlo)",
+                        description="Monte-Carlo closed loops of one base scenario (--case, default case1, or "
+                                    "--scenario; then --set, --stop-time, --step-size) with the parameters of "
+                                    "--uncertainty drawn per run; results in --out (runs.parquet, summary.json, "
+                                    "worst.toml, worst/, figures).")
+    add_scenario_options(pm)
+    montecarlo.add_options(pm, positive_int, non_negative_int)
+    pm.set_defaults(func=montecarlo.cmd_montecarlo)
     return ap
 
 

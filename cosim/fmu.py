@@ -186,6 +186,7 @@ class FmuUnit:
         self.GetBoolean = bind("fmi2GetBoolean", c_int, c_void_p, vr_p, c_size_t, int_p)
         self.SetBoolean = bind("fmi2SetBoolean", c_int, c_void_p, vr_p, c_size_t, int_p)
         self.DoStep = bind("fmi2DoStep", c_int, c_void_p, c_double, c_double, c_int)
+        self.Reset = bind("fmi2Reset", c_int, c_void_p)
 
     def value_references(self, names: list[str]) -> ctypes.Array:
         """A ctypes array of the value references of ``names``, in order."""
@@ -263,6 +264,16 @@ class FmuInstance:
         vrs = self.unit.value_references(names)
         buf = (c_double * len(names))(*values)
         self.check(self.unit.SetReal(self.handle, vrs, len(names), buf), f"fmi2SetReal({what})", t)
+
+    def reset(self, log: FmuLog) -> bool:
+        """fmi2Reset, for the next run: the instance is then as fmi2Instantiate gave it
+        (docs/interface.md: bit-equal to a fresh one once initialized) and its messages go to
+        ``log`` from now on. False when the FMU refuses (after fmi2Fatal): free it then."""
+        _ROUTES[self._token] = self.log = log
+        if self.unit.Reset(self.handle) >= FMI2_DISCARD:
+            return False
+        self.initialized = False
+        return True
 
     def free(self, terminate: bool) -> None:
         """fmi2Terminate (if ``terminate`` and the instance was initialized: one in the Error
