@@ -10,7 +10,7 @@ from pathlib import Path
 from ..scenario import SCENARIO_DIR, ScenarioError
 
 DEFAULT_UNCERTAINTY = SCENARIO_DIR / "uncertainty.toml"
-NEEDS = "dask, distributed, pyarrow and tqdm (pip install -r requirements-montecarlo.txt; scripts/setup.sh does it)"
+NEEDS = "dask, distributed, pyarrow, tqdm and numba (pip install -r requirements-montecarlo.txt; scripts/setup.sh does it)"
 
 
 def add_options(p: argparse.ArgumentParser, positive_int, non_negative_int) -> None:
@@ -29,6 +29,8 @@ def add_options(p: argparse.ArgumentParser, positive_int, non_negative_int) -> N
                    help="continue the study in --out: compute only the runs it lacks (a larger --runs extends it)")
     p.add_argument("--batch-size", type=positive_int, default=None,
                    help="runs per task (default: about 5 s of work, and at least 4 tasks per worker)")
+    p.add_argument("--engine", choices=("compiled", "fmpy"), default="compiled",
+                   help="the closed loop: compiled (numba; the same FMU calls, default) or fmpy (cosim.driver's loop)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNGs (the worst run's included)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -52,6 +54,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
         import distributed  # noqa: F401
         import pyarrow  # noqa: F401
         import tqdm  # noqa: F401
+        if args.engine == "compiled":
+            import numba  # noqa: F401
     except ImportError as e:
         print(f"error: python -m cosim montecarlo needs {NEEDS}; missing: {e.name}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -81,7 +85,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
               f"{args.runs} runs, seed {args.seed}", file=sys.stderr)
     cfg = StudyConfig(plant_fmu=plant, controller_fmu=ctrl, base=base, spec=spec, uncertain=uncertain,
                       runs=args.runs, seed=args.seed, out=args.out, workers=args.workers, scheduler=args.scheduler,
-                      resume=args.resume, batch_size=args.batch_size, progress=not args.quiet)
+                      resume=args.resume, batch_size=args.batch_size, progress=not args.quiet,
+                      engine=args.engine)
     try:
         result = run_study(cfg)
     except ConnectionError as e:

@@ -29,13 +29,15 @@ from ..scenario import Scenario, Value, effective_parameters, resolve
 from . import study as st
 from .uncertainty import Uncertain, UncertaintySpec, draw_run, value_range
 
-ENGINE = {"name": "fmpy-ctypes", "ordering": "gauss-seidel", "recording": "every communication point"}
+ENGINE_DESCRIPTION = {"compiled": "the driver's Gauss-Seidel loop compiled with numba (cosim.montecarlo.compiled_loop)",
+                      "fmpy": "the fmpy driver's Gauss-Seidel loop (cosim.driver, ctypes calls from Python)"}
 #: A batch aims at this many seconds of work (a few per worker keeps the load balanced and a
 #: lost worker costs little), and each worker gets at least BATCHES_PER_WORKER batches.
 BATCH_SECONDS = 5.0
 BATCHES_PER_WORKER = 4
-#: The fmpy loop's cost per communication step with every point recorded (BENCHMARKS.md, (c)).
-STEP_SECONDS = 7.5e-6
+#: Each engine's cost per communication step with every point recorded, on an idle core (the
+#: fmpy loop: BENCHMARKS.md, row (c); the compiled one: benches/python/montecarlo_bench.py).
+STEP_SECONDS = {"compiled": 1.5e-6, "fmpy": 7.5e-6}
 
 
 @dataclass
@@ -53,6 +55,7 @@ class StudyConfig:
     resume: bool = False
     batch_size: int | None = None
     progress: bool = True
+    engine: str = "compiled"
 
 
 @dataclass
@@ -85,7 +88,8 @@ def manifest(cfg: StudyConfig) -> dict[str, Any]:
         "uncertain": [{"column": u.column, "distribution": u.dist.to_dict(), "base": u.base} for u in cfg.uncertain],
         "fmus": {role: {"guid": descriptions[role].guid, "sha256": _sha256(path)}
                  for role, path in (("plant", cfg.plant_fmu), ("controller", cfg.controller_fmu))},
-        "engine": ENGINE,
+        "engine": {"name": cfg.engine, "loop": ENGINE_DESCRIPTION[cfg.engine], "ordering": "gauss-seidel",
+                   "recording": "every communication point"},
     }
 
 
@@ -106,7 +110,7 @@ def batch_size(cfg: StudyConfig, todo: int, n_workers: int) -> int:
         ends = [float(x) for x in value_range(by_column["experiment.step_size"], cfg.uncertain, {})]
         h = math.sqrt(min(ends) * max(ends))
     steps = stop / h
-    run_s = max(steps * STEP_SECONDS, 1e-3)
+    run_s = max(steps * STEP_SECONDS[cfg.engine], 1e-3)
     by_time = max(1, round(BATCH_SECONDS / run_s))
     by_balance = max(1, math.ceil(todo / (BATCHES_PER_WORKER * max(1, n_workers))))
     return min(by_time, by_balance)
@@ -185,7 +189,7 @@ def compute(cfg: StudyConfig, pending: list[tuple[int, dict[str, Value]]], done:
             except TimeoutError:
                 raise ConnectionError(f"the Dask scheduler at {cfg.scheduler} has no worker (waited 60 s): start "
                                       f"some with `dask worker {cfg.scheduler}`") from None
-        plugin = shipping.StudyShipment(code, fmus)
+        plugin = shipping.StudyShipment(code, fmus, cfg.engine, cfg.base.step_size)
         try:
             client.register_plugin(plugin)
         except Exception as e:  # the worker's own exception, raised again here

@@ -45,13 +45,13 @@ def shipment_key(code: bytes, fmus: dict[str, bytes]) -> str:
 
 
 class StudyShipment(WorkerPlugin):
-    """FMUs (role -> bytes) and the code, set up once in each worker process."""
+    """FMUs (role -> bytes), the code and the engine, set up once in each worker process."""
 
     idempotent = True
 
-    def __init__(self, code: bytes, fmus: dict[str, bytes]) -> None:
-        self.code, self.fmus = code, fmus
-        self.key = shipment_key(code, fmus)
+    def __init__(self, code: bytes, fmus: dict[str, bytes], engine: str, step_size: float) -> None:
+        self.code, self.fmus, self.engine, self.step_size = code, fmus, engine, step_size
+        self.key = shipment_key(code + engine.encode(), fmus)
         self.name = f"cosim-montecarlo-{self.key}"
 
     def setup(self, worker) -> None:
@@ -71,7 +71,7 @@ class StudyShipment(WorkerPlugin):
         self._use_code(str(src))
         from cosim.montecarlo import worker as study_worker
 
-        study_worker.install(self.key, paths["plant"], paths["controller"])
+        study_worker.install(self.key, paths["plant"], paths["controller"], self.engine, self.step_size)
         self._worker_module = study_worker
 
     @staticmethod

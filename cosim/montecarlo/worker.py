@@ -74,13 +74,29 @@ class RunOutcome:
     loop_s: float
 
 
-class WorkerFmus:
-    """The FMUs of one study in one worker process."""
+#: The engines: the fmpy driver's loop (ctypes calls from Python) and the same loop compiled.
+ENGINES = ("compiled", "fmpy")
 
-    def __init__(self, plant_path: str, controller_path: str) -> None:
+
+class WorkerFmus:
+    """The FMUs of one study in one worker process, and the engine's loop."""
+
+    def __init__(self, plant_path: str, controller_path: str, engine: str = "compiled") -> None:
+        if engine not in ENGINES:
+            raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
         self.units = {"plant": FmuUnit(plant_path, "plant"), "controller": FmuUnit(controller_path, "controller")}
         self.descriptions: dict[str, ModelDescription] = {r: u.md for r, u in self.units.items()}
         self.wiring = Wiring(self.units["plant"], self.units["controller"])
+        self.engine = engine
+        if engine == "compiled":
+            from .compiled_loop import CompiledLoop
+
+            compiled = CompiledLoop(self.units["plant"], self.units["controller"], self.wiring)
+            self._loop = lambda pair, rows, plan: compiled(pair, rows, plan)
+        else:
+            wiring = self.wiring
+            self._loop = lambda pair, rows, plan: gauss_seidel_loop(pair, wiring, rows, plan,
+                                                                    Progress("", plan.n_steps, False))
         self._pairs: queue.SimpleQueue[ReusablePair] = queue.SimpleQueue()  # a worker may run threads
         self._all_pairs: list[ReusablePair] = []
         self._rows: queue.SimpleQueue[Rows] = queue.SimpleQueue()
@@ -120,7 +136,7 @@ class WorkerFmus:
             t0 = _time.perf_counter()
             try:
                 pair.prepare(settings, plan.stop_time, log)
-                end = gauss_seidel_loop(pair, self.wiring, rows, plan, Progress("", plan.n_steps, False))
+                end = self._loop(pair, rows, plan)
             except FmuFailure as setup_failure:
                 end = LoopEnd(0, 0, setup_failure)
             loop_s = _time.perf_counter() - t0
@@ -141,6 +157,10 @@ class WorkerFmus:
             self._pairs.put(pair)
             self._rows.put(rows)
 
+    def warm_up(self, base: Scenario) -> None:
+        """Two steps of ``base``: compiles the engine's loop (numba) before the first real run."""
+        self.closed_loop(Scenario(name="warm-up", stop_time=2 * base.step_size, step_size=base.step_size))
+
     def run_row(self, base: Scenario, run: int, values: dict[str, Value], worker: str) -> dict[str, Any]:
         """Run ``run`` and return its row (see cosim.montecarlo.study.table_schema)."""
         t0 = _time.perf_counter()
@@ -158,10 +178,13 @@ class WorkerFmus:
 _INSTALLED: dict[str, WorkerFmus] = {}
 
 
-def install(key: str, plant_path: str, controller_path: str) -> None:
-    """Called by the worker plugin once per worker process: load the study's FMUs."""
+def install(key: str, plant_path: str, controller_path: str, engine: str, step_size: float) -> None:
+    """Called by the worker plugin once per worker process: load the study's FMUs and make the
+    engine ready (the compiled loop is compiled here, not in the first run)."""
     if key not in _INSTALLED:
-        _INSTALLED[key] = WorkerFmus(plant_path, controller_path)
+        fmus = WorkerFmus(plant_path, controller_path, engine)
+        fmus.warm_up(Scenario(step_size=step_size))
+        _INSTALLED[key] = fmus
 
 
 def uninstall(key: str) -> None:
