@@ -103,7 +103,8 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     s = result.summary
     written = list(result.written)
     if s["worst_run"] is not None:
-        written += report.write_worst(args.out, plant, ctrl, base, result.table, uncertain, s["worst_run"]["run"])
+        written += report.write_worst(args.out, plant, ctrl, base, result.table, uncertain, s["worst_run"]["run"],
+                                        figures=not args.no_figures)
     if not args.no_figures:
         written.append(report.margins_figure(args.out, result.table))
         drivers = report.drivers_figure(args.out, result.table, uncertain, s["drivers"])

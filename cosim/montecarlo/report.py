@@ -47,7 +47,7 @@ def worst_scenario(base: Scenario, values: dict[str, Any], run_index: int, why: 
 
 
 def write_worst(out: Path, plant_fmu: Path, controller_fmu: Path, base: Scenario, table, uncertain: list[Uncertain],
-                worst: int) -> list[Path]:
+                worst: int, figures: bool = True) -> list[Path]:
     d = table.slice(worst, 1).to_pylist()[0]
     why = (f"stopped at t = {d['t_end']:.6g} s, the earliest failure" if not d["completed"]
            else f"completed; smallest min(1 - |xi|) = {d['min_xi_margin']:.4g}")
@@ -55,7 +55,7 @@ def write_worst(out: Path, plant_fmu: Path, controller_fmu: Path, base: Scenario
     toml = out / f"{WORST}.toml"
     toml.write_text(scenario_to_toml(sc), encoding="utf-8")
     res = run(plant_fmu, controller_fmu, sc, progress=False)
-    written = [toml, *write_case_outputs(res, out / WORST, 1e-3, figures=True, scenario=sc)]
+    written = [toml, *write_case_outputs(res, out / WORST, 1e-3, figures=figures, scenario=sc)]
     cc = claims_mod.claims_from_result(res)
     claims_mod.write_claims([cc], str(out / WORST / "claims.md"), str(out / WORST / "claims.json"),
                             title=f"Worst run ({worst}) of the study in {out.name}")

@@ -178,7 +178,7 @@ def compute(cfg: StudyConfig, pending: list[tuple[int, dict[str, Value]]], done:
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
-    from . import shipping, worker
+    from . import shipping
 
     cloudpickle.register_pickle_by_value(shipping)
     code, fmus = code_and_fmus(cfg)
@@ -199,7 +199,10 @@ def compute(cfg: StudyConfig, pending: list[tuple[int, dict[str, Value]]], done:
         batches = [pending[i:i + size] for i in range(0, len(pending), size)]
         progress = _Progress(cfg.runs, done, cfg.progress)
         t0 = _time.perf_counter()
-        futures = {client.submit(worker.run_batch, plugin.key, cfg.base, b, pure=False,
+        base = {k: getattr(cfg.base, k) for k in ("name", "description", "stop_time", "step_size", "plant",
+                                                  "controller", "source")}
+        task = shipping.batch_task()
+        futures = {client.submit(task, plugin.key, base, b, pure=False,
                                  key=f"montecarlo-runs-{b[0][0]}-{b[-1][0]}-{plugin.key}-{_time.time_ns()}"): b
                    for b in batches}
         computed = 0

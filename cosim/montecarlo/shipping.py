@@ -92,7 +92,23 @@ class StudyShipment(WorkerPlugin):
         if module is not None:
             module.uninstall(self.key)
 
-    def __getstate__(self):
+    def __getstate__(self):  # what setup() loaded stays on the worker
         state = dict(self.__dict__)
         state.pop("_worker_module", None)
         return state
+
+
+def batch_task():
+    """The task function. The scheduler unpickles every task it is given, and it has no
+    ``cosim`` (only the workers get it, from the plugin): the function must travel by value, and
+    only built-in types may cross (the base scenario as a dict, the rows as dicts). Dask pickles
+    a graph with plain pickle, which would send a module-level function by reference; a function
+    made here cannot be, so Dask falls back to cloudpickle, which sends it by value."""
+
+    def run_batch(key: str, base: dict, batch: list) -> list:
+        from cosim.montecarlo import worker as study_worker
+        from cosim.scenario import Scenario
+
+        return study_worker.run_batch(key, Scenario(**base), batch)
+
+    return run_batch
