@@ -4,8 +4,8 @@
 #     compiler (fmi-sys compiles a small C file); valgrind (the memory check); installed only
 #     when missing;
 #   - the Python environment .venv (Python >= 3.11) with the pinned requirements.txt (and
-#     requirements-bench.txt, requirements-interop.txt); pip runs only when a file changed since
-#     its last successful install;
+#     requirements-bench.txt, requirements-montecarlo.txt, requirements-interop.txt); pip runs
+#     only when a file changed since its last successful install;
 #   - libtbb12 and the run bit on ecospy's bundled binaries (the Ecos master of the interop tests);
 #     cargo-zigbuild + ziglang (requirements-interop.txt), with which `cargo fmu` builds the
 #     shipped .so for glibc 2.17.
@@ -91,6 +91,18 @@ if [ "$(cat "$bench_stamp" 2>/dev/null)" != "$bench_wanted" ]; then
     echo "$bench_wanted" > "$bench_stamp"
 else
     say ".venv is up to date with requirements-bench.txt"
+fi
+
+# The Monte-Carlo study's packages (dask, distributed, pyarrow, tqdm, numba:
+# `python -m cosim montecarlo`, cosim/montecarlo/).
+montecarlo_stamp=.venv/.requirements-montecarlo.sha256
+montecarlo_wanted="$(sha256sum requirements-montecarlo.txt | cut -d' ' -f1)"
+if [ "$(cat "$montecarlo_stamp" 2>/dev/null)" != "$montecarlo_wanted" ]; then
+    say "installing requirements-montecarlo.txt into .venv"
+    .venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements-montecarlo.txt
+    echo "$montecarlo_wanted" > "$montecarlo_stamp"
+else
+    say ".venv is up to date with requirements-montecarlo.txt"
 fi
 
 # The interoperability masters and checkers (libcosimpy, ecospy, fmu-manipulation-toolbox) and
