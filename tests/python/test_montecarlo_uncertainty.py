@@ -208,7 +208,7 @@ def cosim(*args: str) -> subprocess.CompletedProcess:
      ["plant.q0[2] = 1.6 (high end", "the plant FMU refused it", "q0[2] = 1.6 refused: abs(q0[2]) must be < pi/2"]),
     ("[plant]\nm2 = { relative = 0.2 }\n", ["--set", "plant.m2=1.1"], ["m2 is both --set and uncertain"]),
     ("[plant]\nm2 = { relative = 0.2 }\n", ["--case", "all"], ["not all"]),
-    ("[experiment]\nstep_size = { uniform = [1e-4, 20.0] }\n", [], ["experiment.step_size = 20.0", "step_size"]),
+    ("[experiment]\nstep_size = { uniform = [1e-4, 11.0] }\n", [], ["experiment.step_size = 11.0 (high end", "stop_time 10.0"]),
 ])
 def test_command_line_refuses_before_anything_starts(plant_fmu, tmp_path, content, extra, says):
     u = tmp_path / "u.toml"
