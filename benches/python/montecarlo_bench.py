@@ -65,6 +65,8 @@ def main() -> int:
         return 2
     from distributed import LocalCluster
 
+    logging.getLogger("distributed").setLevel(logging.ERROR)
+
     descriptions = read_descriptions(plant, ctrl)
     base = with_default_experiment(apply_set(builtin_scenario("case1"), f"stop_time={args.stop_time!r}"),
                                    descriptions)
