@@ -141,9 +141,15 @@ def dask_client(workers: int | None, scheduler: str | None) -> Iterator[Any]:
         return
     import os
 
+    import warnings
+
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           host="127.0.0.1", scheduler_port=0, silence_logs=logging.ERROR)
+    with warnings.catch_warnings():
+        # With the dashboard off, the scheduler's small HTTP server (health, metrics) still
+        # tries port 8787 and says so when another cluster holds it; it then takes a free one.
+        warnings.filterwarnings("ignore", message="Port .* is already in use", category=UserWarning)
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               host="127.0.0.1", scheduler_port=0, silence_logs=logging.ERROR)
     try:
         client = Client(cluster)
         try:
