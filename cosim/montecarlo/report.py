@@ -31,7 +31,7 @@ from ..driver import run  # noqa: E402
 from ..outputs import write_case_outputs  # noqa: E402
 from ..scenario import Scenario, scenario_to_toml  # noqa: E402
 from .metrics import JOINTS  # noqa: E402
-from .study import WORKER_DIED, failure_interval  # noqa: E402
+from .study import WORKER_DIED, candidates, failure_interval  # noqa: E402
 from .uncertainty import Uncertain, apply_values  # noqa: E402
 
 WORST = "worst"
@@ -98,41 +98,55 @@ def margins_figure(out: Path, table) -> Path:
 
 def drivers_figure(out: Path, table, uncertain: list[Uncertain], drivers: list[dict[str, Any]]) -> Path | None:
     c = _columns(table)
+    keep = np.array([m != WORKER_DIED for m in table.column("message").to_pylist()], dtype=bool)
     failed = ~c["completed"].astype(bool)
-    by_column = {u.column: u for u in uncertain}
-    chosen = [d for d in drivers if d["parameter"] in by_column][:MAX_DRIVERS]
+    xs = {name: x[keep] for name, x in candidates(table, uncertain).items()}
+    logs = {u.column for u in uncertain if u.dist.kind == "log_uniform"}
+    chosen = [d for d in drivers if d["parameter"] in xs][:MAX_DRIVERS]
     if not chosen:
         return None
-    rows = 2 if failed.any() else 1
-    fig, axes = plt.subplots(rows, len(chosen), figsize=(3.3 * len(chosen), 3.2 * rows), squeeze=False)
+    ncols = min(3, len(chosen))
+    blocks = math.ceil(len(chosen) / ncols)
+    per_block = 2 if failed.any() else 1
+    fig, axes = plt.subplots(blocks * per_block, ncols, figsize=(4.6 * ncols, 3.4 * blocks * per_block), squeeze=False)
+    for ax in axes.flat:
+        ax.set_visible(False)
     margin = c["min_xi_margin"].astype(float)
     for i, d in enumerate(chosen):
-        u = by_column[d["parameter"]]
-        x = c[u.column].astype(float)
-        log = u.dist.kind == "log_uniform"
-        ax = axes[0][i]
+        name = d["parameter"]
+        x = xs[name]
+        log = name in logs
+        row, col = (i // ncols) * per_block, i % ncols
+        ax = axes[row][col]
+        ax.set_visible(True)
         ax.scatter(x[~failed], margin[~failed], s=6, alpha=0.5, color="tab:blue", label="completed")
         if failed.any():
             ax.scatter(x[failed], margin[failed], s=14, marker="x", color="tab:red", label="failed")
         ax.axhline(0.0, color="k", lw=0.8, ls="--")
         if log:
             ax.set_xscale("log")
-        rho = d["spearman_min_xi_margin"]
-        ax.set_title(f"{u.column}\nSpearman ρ = {rho:.2f}" if rho is not None else u.column, fontsize=9)
-        ax.set_xlabel(u.column, fontsize=8)
+        rho, rho_f = d["spearman_min_xi_margin"], d["spearman_failed"]
+        title = name + (f": Spearman ρ = {rho:.2f} with the margin" if rho is not None else "")
+        if rho_f is not None:
+            title += f", {rho_f:.2f} with failing"
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel(name, fontsize=8)
+        ax.set_ylabel("min(1 - |xi|)", fontsize=8)
         if i == 0:
-            ax.set_ylabel("min(1 - |xi|)")
             ax.legend(fontsize=7)
-        if rows == 2:
-            ax = axes[1][i]
-            edges = np.unique(np.quantile(x, np.linspace(0, 1, 11)))
+        if per_block == 2:
+            ax = axes[row + 1][col]
+            ax.set_visible(True)
+            ok = ~np.isnan(x)
+            xo, fo = x[ok], failed[ok]
+            edges = np.unique(np.quantile(xo, np.linspace(0, 1, 11)))
             if len(edges) < 2:
-                edges = np.array([x.min(), x.max() + 1])
-            which = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(edges) - 2)
+                edges = np.array([xo.min(), xo.max() + 1])
+            which = np.clip(np.searchsorted(edges, xo, side="right") - 1, 0, len(edges) - 2)
             mids, rates, los, his = [], [], [], []
             for b in range(len(edges) - 1):
                 sel = which == b
-                n, k = int(sel.sum()), int(failed[sel].sum())
+                n, k = int(sel.sum()), int(fo[sel].sum())
                 if n == 0:
                     continue
                 lo, hi = failure_interval(k, n)
@@ -144,10 +158,9 @@ def drivers_figure(out: Path, table, uncertain: list[Uncertain], drivers: list[d
             if log:
                 ax.set_xscale("log")
             ax.set_ylim(-0.02, 1.02)
-            ax.set_xlabel(u.column, fontsize=8)
-            if i == 0:
-                ax.set_ylabel("failure rate per decile\n(exact 95 % CI)")
-    fig.suptitle(f"Monte-Carlo study {out.name}: what drives the margin", fontsize=11)
+            ax.set_xlabel(name, fontsize=8)
+            ax.set_ylabel("failure rate per decile\n(exact 95 % CI)", fontsize=8)
+    fig.suptitle(f"Monte-Carlo study {out.name}: what drives the margin (strongest first)", fontsize=11)
     fig.tight_layout()
     path = out / "drivers.png"
     fig.savefig(path, dpi=110)

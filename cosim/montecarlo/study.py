@@ -199,9 +199,18 @@ def worst_run(table: pa.Table) -> int | None:
     return d["run"][min(ranked, key=lambda i: (d["min_xi_margin"][i], d["run"][i]))]
 
 
+def candidates(table: pa.Table, uncertain: list[Uncertain]) -> dict[str, np.ndarray]:
+    """What a margin may depend on: each drawn parameter, and each joint's |xi0| (the start's
+    distance to its bound as a fraction, what a drawn q0 means to the barrier, either sign)."""
+    d = table.to_pydict()
+    out = {u.column: np.asarray(d[u.column], dtype=float) for u in uncertain}
+    out.update({f"|xi0[{j}]|": np.abs(np.asarray(d[f"xi0[{j}]"], dtype=float)) for j in JOINTS})
+    return out
+
+
 def drivers(table: pa.Table, uncertain: list[Uncertain]) -> list[dict[str, Any]]:
-    """Each sampled parameter's Spearman rank correlation with min_xi_margin and with failing,
-    strongest first: the parameters that drive the margin."""
+    """Spearman rank correlation of each candidate (:func:`candidates`) with min_xi_margin and
+    with failing, strongest first: what drives the margin."""
     from scipy.stats import spearmanr
 
     d = table.to_pydict()
@@ -209,15 +218,16 @@ def drivers(table: pa.Table, uncertain: list[Uncertain]) -> list[dict[str, Any]]
     margin = np.asarray(d["min_xi_margin"], dtype=float)[keep]
     failed = ~np.asarray(d["completed"], dtype=bool)[keep]
     out = []
-    for u in uncertain:
-        x = np.asarray(d[u.column], dtype=float)[keep]
-        if len(x) < 3 or np.all(x == x[0]):
+    for name, values in candidates(table, uncertain).items():
+        x = values[keep]
+        ok = ~np.isnan(x)
+        if ok.sum() < 3 or np.all(x[ok] == x[ok][0]):
             continue
-        ok = ~np.isnan(margin)
-        rho_m = spearmanr(x[ok], margin[ok]).statistic if ok.sum() >= 3 and np.ptp(margin[ok]) > 0 else math.nan
-        rho_f = spearmanr(x, failed).statistic if failed.any() and not failed.all() else math.nan
-        out.append({"parameter": u.column, "spearman_min_xi_margin": _finite(rho_m),
-                    "spearman_failed": _finite(rho_f)})
+        both = ok & ~np.isnan(margin)
+        rho_m = spearmanr(x[both], margin[both]).statistic if both.sum() >= 3 and np.ptp(margin[both]) > 0 \
+            else math.nan
+        rho_f = spearmanr(x[ok], failed[ok]).statistic if failed[ok].any() and not failed[ok].all() else math.nan
+        out.append({"parameter": name, "spearman_min_xi_margin": _finite(rho_m), "spearman_failed": _finite(rho_f)})
     out.sort(key=lambda e: -max(abs(e["spearman_min_xi_margin"] or 0), abs(e["spearman_failed"] or 0)))
     return out
 

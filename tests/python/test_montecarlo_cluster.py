@@ -254,6 +254,14 @@ def test_resume_after_the_driver_was_killed(cluster, uncertainty, killed_worker_
     assert summary["computed_now"] == 30 - done_before
     assert before <= {x.name for x in (out / "parts").glob("runs-*.parquet")}
     assert same(table(out), table(killed_worker_study))
+    # A larger --runs extends the study: only the new runs are computed, the old rows stay.
+    longer = [*LONG[:3], "34", *LONG[4:]]
+    assert study("--scheduler", cluster.address, "--uncertainty", str(uncertainty), *longer, "--out", str(out),
+                 "--resume") == 0
+    assert json.loads((out / "summary.json").read_text())["computed_now"] == 4
+    extended = table(out)
+    assert extended["run"] == list(range(34))
+    assert same({k: v[:30] for k, v in extended.items()}, table(killed_worker_study))
 
 
 def test_no_failure_allowed_gives_worker_died_rows_then_resume(uncertainty, killed_worker_study, tmp_path):
