@@ -116,8 +116,10 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"Outputs under {args.out.resolve()}/: " + ", ".join(p.name for p in written if p.parent == args.out)
               + (", worst/" if s["worst_run"] is not None else ""), file=sys.stderr)
-    per_s = result.computed / result.compute_wall_s if result.compute_wall_s > 0 else float("nan")
-    print(f"montecarlo: {s['runs']} runs ({result.computed} computed now on {result.n_workers} worker(s)), "
-          f"{s['failed']} failed, {s['worker_died']} lost to dying workers; {rate}; wall time "
-          f"{_time.perf_counter() - t_start:.1f} s (runs {result.compute_wall_s:.1f} s), {per_s:.2f} runs/s")
+    computing = (f"{result.computed} computed now on {result.n_workers} worker(s)" if result.computed else
+                 "all from earlier parts, none computed now")
+    speed = (f" (runs {result.compute_wall_s:.1f} s), {result.computed / result.compute_wall_s:.2f} runs/s"
+             if result.computed and result.compute_wall_s > 0 else "")
+    print(f"montecarlo: {s['runs']} runs ({computing}), {s['failed']} failed, {s['worker_died']} lost to dying "
+          f"workers; {rate}; wall time {_time.perf_counter() - t_start:.1f} s{speed}")
     return EXIT_FMU_STOPPED if s["worker_died"] else EXIT_OK
