@@ -10,7 +10,8 @@
 #                                cargo-zigbuild and ziglang for the glibc-2.17 build);
 #   bash scripts/setup.sh montecarlo
 #                                the main profile plus requirements-montecarlo.txt (dask,
-#                                distributed, pyarrow, tqdm, scipy: `python -m cosim montecarlo`);
+#                                distributed, pyarrow, tqdm, numba, scipy: `python -m cosim
+#                                montecarlo`);
 #   bash scripts/setup.sh test   the main and montecarlo profiles plus what only the tests, benchmarks and
 #                                interoperability masters need (scripts/test.sh): valgrind,
 #                                libtbb12 (ecospy's libecosc.so), requirements-test.txt,
