@@ -10,7 +10,8 @@ from pathlib import Path
 from ..scenario import SCENARIO_DIR, ScenarioError
 
 DEFAULT_UNCERTAINTY = SCENARIO_DIR / "uncertainty.toml"
-NEEDS = "dask, distributed, pyarrow, tqdm and numba (pip install -r requirements-montecarlo.txt; scripts/setup.sh does it)"
+NEEDS = ("dask, distributed, pyarrow, tqdm, numba and scipy (requirements-montecarlo.txt: run "
+         "`bash scripts/setup.sh montecarlo`)")
 
 
 def add_options(p: argparse.ArgumentParser, positive_int, non_negative_int) -> None:
@@ -53,6 +54,7 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     try:
         import distributed  # noqa: F401
         import pyarrow  # noqa: F401
+        import scipy  # noqa: F401
         import tqdm  # noqa: F401
         if args.engine == "compiled":
             import numba  # noqa: F401
