@@ -20,6 +20,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use controller_fmu::ControllerFmu;
+use controller_model::HoldFactors;
 use controller_model::{advance_adaptation, evaluate, reference_in_use, Measurement};
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmu_benches::fmi::{Fmu, Instance};
@@ -27,7 +28,6 @@ use fmu_benches::{measured, packaged_fmu, per_joint, Replay};
 use nalgebra::Vector3;
 use plant_fmu::PlantFmu;
 use plant_model::{PlantInputs, PlantState};
-use controller_model::HoldFactors;
 use system_tests::closed_loop::{sampled_step, ClosedLoopSetup};
 use system_tests::scenario::{ScalarValue, Scenario};
 

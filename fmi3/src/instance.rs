@@ -10,6 +10,8 @@
 
 use std::ffi::c_void;
 
+use smallvec::SmallVec;
+
 use fmu_runtime::engine::{Core as EngineCore, Mode, ValueKind};
 use fmu_runtime::fmu_state;
 use fmu_runtime::log::Category;
@@ -54,6 +56,13 @@ impl Mode for State {
 
     const EXIT_INITIALIZATION: &'static str = "fmi3ExitInitializationMode";
 }
+
+/// How many value references of one Get or Set call are resolved without an allocation.
+const TARGETS_INLINE: usize = 16;
+
+/// The targets of a call's value references, in order; calls of up to [`TARGETS_INLINE`]
+/// references (every call of a closed loop) need no allocation.
+type Targets<M> = SmallVec<[Target<M>; TARGETS_INLINE]>;
 
 /// What a value reference of a Get or Set names: `time`, or one variable of the table.
 #[derive(Clone, Copy)]
@@ -346,11 +355,11 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[u32],
         n_values: usize,
         type_name: &str,
-    ) -> Result<Vec<Target<M>>, Fault> {
+    ) -> Result<Targets<M>, Fault> {
         let targets = vrs
             .iter()
             .map(|&vr| self.target::<K>(vr, type_name))
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Targets<M>, _>>()?;
         let elements: usize = targets.iter().map(Target::elements).sum();
         if elements != n_values {
             return refused(format!(

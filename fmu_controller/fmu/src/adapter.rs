@@ -68,18 +68,16 @@ impl FmuModel for ControllerFmu {
     }
 
     fn update_outputs(&mut self, time: f64, phase: Phase) -> Result<(), ModelError> {
-        let adaptive = match phase {
-            // W1_0 ... may still change: the adaptive states are whatever they say.
-            Phase::Initialization => self.initial_adaptive()?,
-            Phase::Stepping => self.adaptive,
+        // W1_0 ... may still change in Initialization Mode: the adaptive states are then
+        // whatever they say; while stepping they are the instance's own, read in place.
+        let initial = match phase {
+            Phase::Initialization => Some(self.initial_adaptive()?),
+            Phase::Stepping => None,
         };
+        let adaptive = initial.as_ref().unwrap_or(&self.adaptive);
         let reference = reference_in_use(&self.params, time, &self.external);
-        let start_time = if phase == Phase::Initialization {
-            time
-        } else {
-            self.start_time
-        };
-        let output = evaluate(&self.params, &adaptive, &self.measurement, &reference, time)
+        let start_time = initial.as_ref().map_or(self.start_time, |_| time);
+        let output = evaluate(&self.params, adaptive, &self.measurement, &reference, time)
             .map_err(|violation| {
                 let phase = if time <= start_time {
                     ViolationPhase::Initial
@@ -88,21 +86,21 @@ impl FmuModel for ControllerFmu {
                 };
                 ModelError::new(self.violation_message(&violation, phase))
             })?;
-        self.adaptive = adaptive;
-        self.start_time = start_time;
+        if let Some(initial) = initial {
+            self.adaptive = initial;
+            self.start_time = start_time;
+        }
         self.output = output;
         Ok(())
     }
 
     fn do_step(&mut self, time: f64, step_size: f64) -> Result<(), ModelError> {
         // The runtime brought the outputs up to date at `time`: e2, e3, h1, h2 held over the step.
-        let hold = if self.hold.belong_to(&self.params, step_size) {
-            self.hold
-        } else {
-            HoldFactors::new(&self.params, step_size)
-        };
+        let fresh = (!self.hold.belong_to(&self.params, step_size))
+            .then(|| HoldFactors::new(&self.params, step_size));
+        let hold = fresh.as_ref().unwrap_or(&self.hold);
         let next =
-            advance_adaptation_held(&self.params, &self.adaptive, &self.output, step_size, &hold);
+            advance_adaptation_held(&self.params, &self.adaptive, &self.output, step_size, hold);
         // Extreme gains (Gamma*, 1/sigma*) or step sizes can overflow the adaptive states; the
         // step is then a failed computation (the runtime keeps the last good values).
         check_representable(&next).map_err(|e| {
@@ -113,7 +111,9 @@ impl FmuModel for ControllerFmu {
             ))
         })?;
         self.adaptive = next;
-        self.hold = hold;
+        if let Some(fresh) = fresh {
+            self.hold = fresh;
+        }
         Ok(())
     }
 }
