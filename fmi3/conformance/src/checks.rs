@@ -61,6 +61,10 @@ pub const CHECKS: &[(&str, Check)] = &[
         foreign_fmu_state_pointers_refused,
     ),
     ("get_after_set_in_step_mode", get_after_set_in_step_mode),
+    (
+        "get_after_set_survives_fmu_states",
+        get_after_set_survives_fmu_states,
+    ),
     ("event_mode_feedthrough", event_mode_feedthrough),
     (
         "enter_event_mode_needs_event_mode_used",
@@ -2332,6 +2336,64 @@ pub fn get_after_set_in_step_mode(subject: &Subject) -> Result<(), String> {
     collect(failures)
 }
 
+/// The refusal of a Get after a Set in Step Mode is part of the instance's state: an FMU state
+/// taken after the Set (before any fmi3DoStep) and set again, directly or through its
+/// serialized form, still refuses the Get. Otherwise fmi3Get would evaluate the outputs with
+/// the inputs just set, in Step Mode: the feedthrough docs/fmi3.md says Step Mode never gives.
+pub fn get_after_set_survives_fmu_states(subject: &Subject) -> Result<(), String> {
+    let inputs = subject.select(BaseType::Real, |v| {
+        v.causality == Causality::Input && v.settable
+    });
+    let outputs = subject.vrs(BaseType::Real, |v| v.causality.is_output());
+    let Some(input) = inputs.first() else {
+        return Ok(());
+    };
+    let Some(other) = input.other_values() else {
+        return Ok(());
+    };
+    let mut failures = Vec::new();
+    for through_blob in [false, true] {
+        let mut session = Session::in_state(subject, State::StepMode)?;
+        session.run(2, 0)?;
+        expect(
+            session.set_value(input, &other),
+            Status::Ok,
+            &format!("setting {} in Step Mode", input.name),
+        )?;
+        let mut state = session.take_fmu_state()?;
+        if through_blob {
+            let blob = session.serialize(state)?;
+            expect(
+                session.deserialize(&blob, &mut state),
+                Status::Ok,
+                "fmi3DeserializeFMUState",
+            )?;
+        }
+        expect(
+            session.set_fmu_state(state),
+            Status::Ok,
+            "fmi3SetFMUState of the state taken after the Set",
+        )?;
+        let how = if through_blob {
+            "serialized, deserialized and set"
+        } else {
+            "set"
+        };
+        session.log.clear();
+        match session.get_float64(&outputs) {
+            Err(Status::Error) => {}
+            Err(other) => failures.push(format!("{how}: the Get returned {}", other.name())),
+            Ok(values) => failures.push(format!(
+                "after fmi3SetFMUState of a state taken after setting {} in Step Mode ({how}), \
+                 fmi3GetFloat64 of the outputs was accepted and evaluated them with the input \
+                 set after the last fmi3DoStep: {values:?}",
+                input.name
+            )),
+        }
+    }
+    collect(failures)
+}
+
 /// With Event Mode (an FMU with `hasEventMode`, instantiated with eventModeUsed): setting the
 /// inputs and reading the outputs evaluates the model at the current time; the outputs with
 /// feedthrough follow the inputs, the others do not; the evaluation agrees with Step Mode's
@@ -3072,6 +3134,7 @@ pub fn outputs_after_a_refusal_are_those_of_the_current_state(
         &[&format!("value reference {unknown}")],
         "an unknown value reference after a step",
     )?;
+    let mut failures = Vec::new();
     let now = session.snapshot()?;
     if now != expected {
         let differing: Vec<String> = subject
@@ -3090,7 +3153,7 @@ pub fn outputs_after_a_refusal_are_those_of_the_current_state(
             })
             .take(6)
             .collect();
-        return Err(format!(
+        failures.push(format!(
             "after a refused call that followed a step, the instance is Terminated with \
              outputs that are not those of its state at t = {} (they are the outputs before the \
              step, never computed for the state after it): {}",
@@ -3098,7 +3161,55 @@ pub fn outputs_after_a_refusal_are_those_of_the_current_state(
             differing.join(", ")
         ));
     }
-    Ok(())
+    // In Initialization Mode: a parameter set, then a refusal; the outputs read are those of the
+    // parameters set (what a Get before the refusal returns).
+    let Some(parameter) = subject
+        .select(BaseType::Real, |v| {
+            settable_now(v, State::InitializationMode) && v.causality == Causality::Parameter
+        })
+        .into_iter()
+        .find(|v| v.other_values().is_some())
+    else {
+        return collect(failures);
+    };
+    let other = parameter.other_values().unwrap_or_default();
+    let outputs = subject.vrs(BaseType::Real, |v| v.causality.is_output());
+    let mut reference = Session::in_state(subject, State::InitializationMode)?;
+    let mut session = Session::in_state(subject, State::InitializationMode)?;
+    for s in [&mut reference, &mut session] {
+        expect(
+            s.set_value(parameter, &other),
+            Status::Ok,
+            &format!("setting {}", parameter.name),
+        )?;
+    }
+    let expected = reference
+        .get_float64(&outputs)
+        .map_err(|s| reference.failed("fmi3GetFloat64 in Initialization Mode", s))?;
+    let got = session.set_float64(&[unknown], &[0.0]);
+    refused(
+        &mut session,
+        got,
+        "fmi3SetFloat64",
+        &[&format!("value reference {unknown}")],
+        "an unknown value reference in Initialization Mode",
+    )?;
+    let now = session
+        .get_float64(&outputs)
+        .map_err(|s| session.failed("fmi3GetFloat64 in Terminated", s))?;
+    if !now
+        .iter()
+        .zip(&expected)
+        .all(|(a, b)| a.to_bits() == b.to_bits())
+    {
+        failures.push(format!(
+            "after {} was set in Initialization Mode and a call was refused, the outputs read \
+             in Terminated are {now:?}, not those of the parameters set, {expected:?} (never \
+             computed)",
+            parameter.name
+        ));
+    }
+    collect(failures)
 }
 
 /// A failed computation: fmi3Error, Terminated, the last good values kept; only Get*, FMU

@@ -23,6 +23,7 @@ fn subject() -> Subject {
 const KNOWN_RUNTIME_BUGS: &[&str] = &[
     "outputs_after_a_refusal_are_those_of_the_current_state",
     "fmu_state_keeps_the_instantiation_promise",
+    "get_after_set_survives_fmu_states",
 ];
 
 macro_rules! conformance_tests {
@@ -61,6 +62,11 @@ conformance_tests!(
     bad_serialized_states_refused,
     foreign_fmu_state_pointers_refused,
     get_after_set_in_step_mode,
+    #[ignore = "runtime bug: the refusal of a Get after a Set in Step Mode is not part of the \
+                FMU state (set_in_step_mode lives beside the Core): fmi3SetFMUState of a state \
+                taken after the Set clears it, and the Get then evaluates the outputs with the \
+                inputs just set, in Step Mode"]
+    get_after_set_survives_fmu_states,
     event_mode_feedthrough,
     enter_event_mode_needs_event_mode_used,
     #[ignore = "runtime bug: fmi3SetFMUState of a state taken in Event Mode puts an instance \
@@ -84,7 +90,7 @@ conformance_tests!(
 
 #[test]
 fn every_check_of_the_suite_is_a_test_here() {
-    assert_eq!(conformance::CHECKS.len(), 34);
+    assert_eq!(conformance::CHECKS.len(), 35);
     assert!(conformance::skipped(&subject()).is_empty());
     for name in KNOWN_RUNTIME_BUGS {
         assert!(conformance::CHECKS.iter().any(|(check, _)| check == name));
