@@ -7,4 +7,5 @@ pub mod csv;
 pub mod golden;
 pub mod master;
 pub mod packaged;
+pub mod packaged_fmi3;
 pub mod scenario;

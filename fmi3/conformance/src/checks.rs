@@ -2385,8 +2385,9 @@ pub fn get_after_set_survives_fmu_states(subject: &Subject) -> Result<(), String
             Err(other) => failures.push(format!("{how}: the Get returned {}", other.name())),
             Ok(values) => failures.push(format!(
                 "after fmi3SetFMUState of a state taken after setting {} in Step Mode ({how}), \
-                 fmi3GetFloat64 of the outputs was accepted and evaluated them with the input \
-                 set after the last fmi3DoStep: {values:?}",
+                 fmi3GetFloat64 of the outputs was accepted (the Set since the last fmi3DoStep \
+                 was forgotten; an output with feedthrough is then evaluated with the input just \
+                 set): {values:?}",
                 input.name
             )),
         }

@@ -17,15 +17,6 @@ fn subject() -> Subject {
     toy::subject(fmi3_conformance::linked_api!())
 }
 
-/// The checks that fail on the runtime as it is, each with the bug it shows (reported to the
-/// lead; fmi3/src is not this crate's to change). Their tests are `#[ignore]`d below with the
-/// same reason, and `run_all_but_the_known_runtime_bugs` runs every other check.
-const KNOWN_RUNTIME_BUGS: &[&str] = &[
-    "outputs_after_a_refusal_are_those_of_the_current_state",
-    "fmu_state_keeps_the_instantiation_promise",
-    "get_after_set_survives_fmu_states",
-];
-
 macro_rules! conformance_tests {
     ($($(#[$attribute:meta])* $name:ident),* $(,)?) => {
         $(
@@ -92,14 +83,14 @@ conformance_tests!(
 fn every_check_of_the_suite_is_a_test_here() {
     assert_eq!(conformance::CHECKS.len(), 35);
     assert!(conformance::skipped(&subject()).is_empty());
-    for name in KNOWN_RUNTIME_BUGS {
-        assert!(conformance::CHECKS.iter().any(|(check, _)| check == name));
+    for name in conformance::known_runtime_bugs() {
+        assert!(conformance::CHECKS.iter().any(|(check, _)| *check == name));
     }
 }
 
 #[test]
 fn run_all_but_the_known_runtime_bugs() {
-    conformance::run_all_except(&subject(), KNOWN_RUNTIME_BUGS).unwrap();
+    conformance::run_all_except(&subject(), &conformance::known_runtime_bugs()).unwrap();
 }
 
 #[test]
