@@ -975,7 +975,7 @@ fn check(
     let now = if possible == [State::TerminatedByError] && terminated_by_error(&mut f.session) {
         coverage.terminations_confirmed += 1;
         State::TerminatedByError
-    } else if changes_state || index % 4 == 0 {
+    } else if changes_state || index.is_multiple_of(4) {
         coverage.states_read += 1;
         f.session.reported_state()?
     } else {
