@@ -5,6 +5,7 @@
 pub mod closed_loop;
 pub mod csv;
 pub mod golden;
+pub mod loop_fmi3;
 pub mod master;
 pub mod packaged;
 pub mod packaged_fmi3;
