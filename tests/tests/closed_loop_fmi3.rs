@@ -38,7 +38,7 @@ fn fmi2_loop(jacobi: bool) -> Vec<u64> {
     let mut p = Session::in_state(&plant, State::StepComplete).expect("plant");
     let mut c = Session::in_state(&controller, State::StepComplete).expect("controller");
     let mut trace = Vec::with_capacity(STEPS * 12);
-    let mut exchange = |p: &mut Session<'_>, c: &mut Session<'_>| -> (Vec<f64>, Vec<f64>) {
+    let exchange = |p: &mut Session<'_>, c: &mut Session<'_>| -> (Vec<f64>, Vec<f64>) {
         let y = p.get_reals(&y_p).expect("plant fmi2GetReal");
         expect(c.set_reals(&y_c, &y), Status::Ok, "controller fmi2SetReal").expect("set");
         let u = c.get_reals(&u_c).expect("controller fmi2GetReal(U)");
