@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Memory check of the shipped FMUs (issue 5, Robustness item 8). Runs the harness
-# tests/src/bin/memory_loop.rs (instantiate / set up / initialize / step / get-set FMU state /
-# serialize-deserialize / refused calls / a failed computation / terminate / reset / free, in a
-# loop, for both FMUs of target/fmu) under valgrind memcheck, and fails on any definitely or
+# Memory check of the shipped FMUs (issue 5, Robustness item 8). Runs the harnesses
+# tests/src/bin/memory_loop.rs (FMI 2.0, both FMUs of target/fmu) and
+# tests/src/bin/memory_loop_fmi3.rs (FMI 3.0, both FMUs of target/fmu/fmi3) -- instantiate /
+# initialize / step / get-set FMU state / serialize-deserialize / refused calls / a failed
+# computation / terminate / reset / free, in a loop (FMI 3.0: Event Mode too, every refusal
+# ending the run and brought back) -- under valgrind memcheck, and fails on any definitely or
 # indirectly lost byte and on any invalid read or write; then, without valgrind, checks that the
 # resident set stays flat between N and 10 N iterations.
 #
@@ -12,8 +14,9 @@
 # The harness is built with the cargo profile test-opt (what scripts/test.sh tests with, so its
 # build is shared); MEMORY_PROFILE=release for the shipped profile.
 #
-# Needs valgrind (scripts/setup.sh installs it) and the packaged FMUs (`cargo fmu`). The full
-# valgrind report is kept in target/valgrind/memory_loop.log.
+# Needs valgrind (scripts/setup.sh installs it) and the packaged FMUs (`cargo fmu`, and the FMI
+# 3.0 FMUs in target/fmu/fmi3). The full valgrind reports are kept in
+# target/valgrind/<harness>.log.
 set -uo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -30,29 +33,31 @@ if ! command -v valgrind >/dev/null 2>&1; then
     exit 1
 fi
 profile="${MEMORY_PROFILE:-test-opt}"
-cargo build --profile "$profile" --quiet -p system_tests --bin memory_loop || exit 1
-harness="target/$profile/memory_loop"
-
+cargo build --profile "$profile" --quiet -p system_tests --bin memory_loop --bin memory_loop_fmi3 || exit 1
 mkdir -p target/valgrind
-log=target/valgrind/memory_loop.log
-say "valgrind memcheck, $iterations iterations of both FMUs"
-valgrind --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,indirect \
-    --log-file="$log" "$harness" --iterations "$iterations"
-status=$?
-grep -E "LEAK SUMMARY|definitely lost|indirectly lost|possibly lost|still reachable|All heap blocks|ERROR SUMMARY" "$log" \
-    | sed 's/^==[0-9]*== *//'
-if [ "$status" -ne 0 ]; then
-    say "FAILED: valgrind reported errors or leaks (exit $status); see $log" >&2
-    exit 1
-fi
 
-say "resident set after $rss_n and $((10 * rss_n)) iterations (no valgrind)"
-out="$("$harness" --rss-at "$rss_n,$((10 * rss_n))")" || { echo "$out"; exit 1; }
-read -r before after < <(echo "$out" | awk '/^rss_kib/ {printf "%s ", $3} END {print ""}')
-growth=$((after - before))
-say "VmRSS $before KiB -> $after KiB (growth $growth KiB, bound $rss_bound_kib KiB)"
-if [ "$growth" -gt "$rss_bound_kib" ]; then
-    say "FAILED: the resident set grew by $growth KiB" >&2
-    exit 1
-fi
+for name in memory_loop memory_loop_fmi3; do
+    harness="target/$profile/$name"
+    log="target/valgrind/$name.log"
+    say "$name: valgrind memcheck, $iterations iterations of both FMUs"
+    valgrind --leak-check=full --error-exitcode=1 --errors-for-leak-kinds=definite,indirect \
+        --log-file="$log" "$harness" --iterations "$iterations"
+    status=$?
+    grep -E "LEAK SUMMARY|definitely lost|indirectly lost|possibly lost|still reachable|All heap blocks|ERROR SUMMARY" "$log" \
+        | sed 's/^==[0-9]*== *//'
+    if [ "$status" -ne 0 ]; then
+        say "FAILED: $name: valgrind reported errors or leaks (exit $status); see $log" >&2
+        exit 1
+    fi
+
+    say "$name: resident set after $rss_n and $((10 * rss_n)) iterations (no valgrind)"
+    out="$("$harness" --rss-at "$rss_n,$((10 * rss_n))")" || { echo "$out"; exit 1; }
+    read -r before after < <(echo "$out" | awk '/^rss_kib/ {printf "%s ", $3} END {print ""}')
+    growth=$((after - before))
+    say "$name: VmRSS $before KiB -> $after KiB (growth $growth KiB, bound $rss_bound_kib KiB)"
+    if [ "$growth" -gt "$rss_bound_kib" ]; then
+        say "FAILED: $name: the resident set grew by $growth KiB" >&2
+        exit 1
+    fi
+done
 say "ok"
