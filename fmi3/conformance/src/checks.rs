@@ -1001,6 +1001,49 @@ pub fn null_arguments(subject: &Subject) -> Result<(), String> {
             failures.push(error);
         }
     }
+    // Every Get and Set, of every type: NULL value references with nValueReferences = 1, and
+    // (where the values are read or written: Float64, Int64, Boolean) NULL values with
+    // nValues = 1.
+    for row in &TABLE[Function::GetFloat32 as usize..=Function::SetClock as usize] {
+        let state = if row.allowed.contains(State::StepMode) {
+            State::StepMode
+        } else if subject.event_mode {
+            State::EventMode
+        } else {
+            continue;
+        };
+        let typed = matches!(
+            row.function,
+            Function::GetFloat64
+                | Function::GetInt64
+                | Function::GetBoolean
+                | Function::SetFloat64
+                | Function::SetInt64
+                | Function::SetBoolean
+        );
+        let masks: &[u8] = if typed { &[0b01, 0b10] } else { &[0b01] };
+        for &nulls in masks {
+            let mut session = Session::in_state(subject, state)?;
+            session.log.clear();
+            let got = session
+                .call_with_nulls(row.function, 1, nulls)
+                .unwrap_or(Status::Fatal);
+            let what = if nulls == 0b01 {
+                "NULL valueReferences"
+            } else {
+                "NULL values"
+            };
+            if let Err(error) = refused(
+                &mut session,
+                got,
+                row.name,
+                &["NULL"],
+                &format!("{} with {what} and a length of 1", row.name),
+            ) {
+                failures.push(error);
+            }
+        }
+    }
     let mut session = Session::in_state(subject, State::StepMode)?;
     let mut no_state: sys::fmi3FMUState = ptr::null_mut();
     if session.free_fmu_state(&mut no_state) != Status::Ok {
