@@ -12,7 +12,7 @@ use std::ffi::c_void;
 
 use smallvec::SmallVec;
 
-use fmu_runtime::engine::{Core as EngineCore, Mode, ValueKind};
+use fmu_runtime::engine::{Core as EngineCore, Mode, SetSinceStep, ValueKind};
 use fmu_runtime::fmu_state;
 use fmu_runtime::log::Category;
 use fmu_runtime::FmuStates;
@@ -91,10 +91,6 @@ pub(crate) struct Instance<M: FmuModel> {
     /// fmi3InstantiateCoSimulation's `eventModeUsed`: the master will enter Event Mode.
     event_mode_used: bool,
     core: Core<M>,
-    /// What was set in Step Mode since the last step (FMI 3.0, section 4.2.1: "Calling
-    /// fmi3Get{VariableType} is not allowed after fmi3Set{VariableType} without calling
-    /// fmi3DoStep in between").
-    set_in_step_mode: SetInStepMode,
     /// Every FMU state handed out and not yet freed.
     fmu_states: FmuStates<M, State>,
 }
@@ -137,7 +133,6 @@ impl<M: FmuModel> Instance<M> {
             token,
             event_mode_used,
             core: Core::fresh(State::Instantiated),
-            set_in_step_mode: SetInStepMode::Nothing,
             fmu_states: FmuStates::default(),
         }
     }
@@ -176,13 +171,11 @@ impl<M: FmuModel> Instance<M> {
         let state = self.core.state;
         let status = if !function.allowed_in(state) {
             let message = illegal_call_message(function, state, self.event_mode_used);
-            self.fail(&message, "nothing was changed")
+            self.refuse(&message)
         } else {
             match body(self) {
                 Ok(status) => status,
-                Err(Fault::Refused(message)) => {
-                    self.fail(&format!("{function}: {message}"), "nothing was changed")
-                }
+                Err(Fault::Refused(message)) => self.refuse(&format!("{function}: {message}")),
                 Err(Fault::Failed(message)) => self.fail(
                     &format!("{function}: {}", message.trim_end_matches(['.', ' '])),
                     "the outputs keep their last good values",
@@ -201,6 +194,16 @@ impl<M: FmuModel> Instance<M> {
             );
         }
         status
+    }
+
+    /// A refused call: it changed nothing, so the outputs Terminated keeps are those of the
+    /// instance as it is (brought up to date first where they were out of date; a failure
+    /// there keeps the last good ones), then [`Instance::fail`].
+    fn refuse(&mut self, message: &str) -> Status {
+        if self.core.state.is_setable() && self.core.state != State::TerminatedByError {
+            let _ = self.core.refresh_outputs();
+        }
+        self.fail(message, "nothing was changed")
     }
 
     /// An fmi3Error: logged (always), and the instance Terminated if it was in the super
@@ -268,7 +271,7 @@ impl<M: FmuModel> Instance<M> {
         } else {
             State::StepMode
         };
-        self.set_in_step_mode = SetInStepMode::Nothing;
+        self.core.set_since_step = SetSinceStep::Nothing;
         self.event(|| {
             format!(
                 "fmi3ExitInitializationMode: initialized at t = {}, state {}",
@@ -288,13 +291,15 @@ impl<M: FmuModel> Instance<M> {
             );
         }
         self.core.state = State::EventMode;
-        self.set_in_step_mode = SetInStepMode::Nothing;
         Ok(Status::Ok)
     }
 
     /// fmi3EnterStepMode.
+    /// fmi3EnterStepMode: what was set in Event Mode was evaluated there, so a Get after it is
+    /// accepted in Step Mode.
     pub(crate) fn enter_step_mode(&mut self) -> Outcome {
         self.core.state = State::StepMode;
+        self.core.set_since_step = SetSinceStep::Nothing;
         Ok(Status::Ok)
     }
 
@@ -308,7 +313,6 @@ impl<M: FmuModel> Instance<M> {
     /// arguments and FMU states are kept.
     pub(crate) fn reset(&mut self) -> Outcome {
         self.core = Core::fresh(State::Instantiated);
-        self.set_in_step_mode = SetInStepMode::Nothing;
         self.event(|| "fmi3Reset: back to the start values, state Instantiated".to_owned());
         Ok(Status::Ok)
     }
@@ -425,15 +429,15 @@ impl<M: FmuModel> Instance<M> {
                 .iter()
                 .any(|target| matches!(target, Target::Variable(v) if v.causality.feeds_through()))
         };
-        let advice = match self.set_in_step_mode {
-            SetInStepMode::Nothing => return Ok(()),
-            SetInStepMode::Inputs if !feedthrough() => return Ok(()),
-            SetInStepMode::Inputs if M::table().info.event_mode => {
+        let advice = match self.core.set_since_step {
+            SetSinceStep::Nothing => return Ok(()),
+            SetSinceStep::Inputs if !feedthrough() => return Ok(()),
+            SetSinceStep::Inputs if M::table().info.event_mode => {
                 "for the direct feedthrough of U on q, qd, I use Event Mode: instantiate with \
                  eventModeUsed = true, fmi3EnterEventMode, set the inputs, get U, \
                  fmi3UpdateDiscreteStates, fmi3EnterStepMode (docs/fmi3.md)"
             }
-            SetInStepMode::Inputs | SetInStepMode::Parameters => {
+            SetSinceStep::Inputs | SetSinceStep::Parameters => {
                 "read the values before setting, or after the next fmi3DoStep"
             }
         };
@@ -482,13 +486,6 @@ impl<M: FmuModel> Instance<M> {
                 }
             }
         }
-        if self.core.state == State::StepMode {
-            for target in &targets {
-                if let Target::Variable(variable) = target {
-                    self.set_in_step_mode = self.set_in_step_mode.and(variable.causality);
-                }
-            }
-        }
         Ok(Status::Ok)
     }
 
@@ -498,7 +495,6 @@ impl<M: FmuModel> Instance<M> {
     /// time reached.
     pub(crate) fn do_step(&mut self, point: f64, step: f64) -> Result<f64, Fault> {
         self.core.step(point, step)?;
-        self.set_in_step_mode = SetInStepMode::Nothing;
         Ok(self.core.time)
     }
 
@@ -526,7 +522,6 @@ impl<M: FmuModel> Instance<M> {
         let core = self.fmu_states.get(handle)?;
         enterable(core.state, self.event_mode_used)?;
         self.core = core;
-        self.set_in_step_mode = SetInStepMode::Nothing;
         self.event(|| {
             format!(
                 "fmi3SetFMUState: state {handle:p}, t = {}, state {}",
@@ -566,25 +561,6 @@ impl<M: FmuModel> Instance<M> {
                 })?;
         self.event(|| format!("fmi3DeserializeFMUState: state {handle:p}"));
         Ok(handle)
-    }
-}
-
-/// What was set in Step Mode since the last step, the strongest kind kept.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum SetInStepMode {
-    Nothing,
-    Inputs,
-    Parameters,
-}
-
-impl SetInStepMode {
-    fn and(self, causality: model_description::Causality) -> Self {
-        match (self, causality) {
-            (SetInStepMode::Parameters, _) | (_, model_description::Causality::Parameter) => {
-                SetInStepMode::Parameters
-            }
-            _ => SetInStepMode::Inputs,
-        }
     }
 }
 

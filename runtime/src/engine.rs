@@ -65,7 +65,29 @@ pub struct Core<M, S> {
     pub stop_time: Option<f64>,
     /// Outputs are out of date with the inputs, parameters or state.
     pub dirty: bool,
+    /// What was set since the last step (FMI 3.0's rule on a Get after a Set in Step Mode
+    /// needs it, and it is part of an FMU state like the inputs themselves).
+    pub set_since_step: SetSinceStep,
     pub model: M,
+}
+
+/// What was set since the last step, the strongest kind kept.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SetSinceStep {
+    #[default]
+    Nothing,
+    Inputs,
+    Parameters,
+}
+
+impl SetSinceStep {
+    /// After a set of a variable of `causality`.
+    pub fn and(self, causality: Causality) -> Self {
+        match (self, causality) {
+            (SetSinceStep::Parameters, _) | (_, Causality::Parameter) => SetSinceStep::Parameters,
+            _ => SetSinceStep::Inputs,
+        }
+    }
 }
 
 impl<M: FmuModel, S: Mode> Core<M, S> {
@@ -77,6 +99,7 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
             start_time: 0.0,
             stop_time: None,
             dirty: true,
+            set_since_step: SetSinceStep::Nothing,
             model: M::default(),
         }
     }
@@ -143,6 +166,7 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
         }
         self.time = end;
         self.dirty = true;
+        self.set_since_step = SetSinceStep::Nothing;
         Ok(())
     }
 
@@ -189,6 +213,7 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
     pub fn write<K: ValueKind>(&mut self, variable: &Variable<M>, element: usize, value: K::C) {
         K::write(&variable.value, &mut self.model, element, value);
         self.dirty = true;
+        self.set_since_step = self.set_since_step.and(variable.causality);
     }
 
     /// What any FMU state of this FMU satisfies: a state an FMU state is taken in, finite

@@ -4,39 +4,21 @@
 //! binaries: `binaries/x86_64-linux/<id>.so` taken out of `target/fmu/fmi3/<id>.fmu`, with each
 //! FMU's own failure provoker (the plant driven into its singularity, the controller given a
 //! measurement out of its bounds).
-//!
-//! The checks of `fmi3_conformance::KNOWN_RUNTIME_BUGS` fail on the runtime as it is; they run
-//! here in `#[ignore]`d tests (`cargo test ... -- --ignored` shows the failures).
 #![allow(clippy::expect_used)] // test helpers: a failed expectation is the test failure
 
-use fmi3_conformance::{
-    foreign_instance_handles_refused, known_runtime_bugs, run_all_except, run_check, skipped,
-};
+use fmi3_conformance::{foreign_instance_handles_refused, run_all, skipped};
 use system_tests::packaged_fmi3::subject_with_provoker;
 
 fn check(model_identifier: &str) {
     let subject = subject_with_provoker(model_identifier).expect("packaged FMI 3.0 FMU");
     println!(
         "{model_identifier}: {} checks, trivially passed: {:?}",
-        fmi3_conformance::CHECKS.len() - known_runtime_bugs().len(),
+        fmi3_conformance::CHECKS.len(),
         skipped(&subject)
     );
-    if let Err(failures) = run_all_except(&subject, &known_runtime_bugs()) {
+    if let Err(failures) = run_all(&subject) {
         panic!("{model_identifier}: conformance failures:\n{failures}");
     }
-}
-
-fn known_bugs(model_identifier: &str) {
-    let subject = subject_with_provoker(model_identifier).expect("packaged FMI 3.0 FMU");
-    let failures: Vec<String> = known_runtime_bugs()
-        .into_iter()
-        .filter_map(|name| {
-            run_check(&subject, name)
-                .err()
-                .map(|e| format!("{name}: {e}"))
-        })
-        .collect();
-    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
 
 #[test]
@@ -47,18 +29,6 @@ fn plant_binary_passes_the_conformance_suite() {
 #[test]
 fn controller_binary_passes_the_conformance_suite() {
     check("fmu_controller");
-}
-
-#[test]
-#[ignore = "runtime bugs of fmi3_conformance::KNOWN_RUNTIME_BUGS, reported to the lead"]
-fn plant_binary_passes_the_checks_of_the_known_runtime_bugs() {
-    known_bugs("fmu_plant");
-}
-
-#[test]
-#[ignore = "runtime bugs of fmi3_conformance::KNOWN_RUNTIME_BUGS, reported to the lead"]
-fn controller_binary_passes_the_checks_of_the_known_runtime_bugs() {
-    known_bugs("fmu_controller");
 }
 
 #[test]

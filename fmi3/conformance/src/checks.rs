@@ -2307,8 +2307,11 @@ pub fn foreign_fmu_state_pointers_refused(subject: &Subject) -> Result<(), Strin
 
 // ---- Step Mode and Event Mode --------------------------------------------------------------
 
-/// FMI 3.0 section 4.2.1: in Step Mode a Get after a Set without fmi3DoStep in between is
-/// refused (a message that points to Event Mode), whatever is read; after fmi3DoStep it is
+/// FMI 3.0 section 4.2.1: in Step Mode a Get after a Set without fmi3DoStep in between is not
+/// allowed. The runtime refuses it where the values read could differ from those before the
+/// Set (docs/fmi3.md): after a parameter was set, whatever is read; after an input was set, a
+/// read of an output with direct feedthrough (a message that points to Event Mode when the FMU
+/// has it). What the Set cannot change is read as before it. After fmi3DoStep every Get is
 /// accepted, and a Set that names nothing does not count.
 pub fn get_after_set_in_step_mode(subject: &Subject) -> Result<(), String> {
     let mut failures = Vec::new();
@@ -2324,31 +2327,62 @@ pub fn get_after_set_in_step_mode(subject: &Subject) -> Result<(), String> {
     let mut session = Session::in_state(subject, State::StepMode)?;
     session.run(2, 0)?;
     let restorer = Restorer::take(&mut session)?;
-    let outputs = subject.vrs(BaseType::Real, |v| v.causality.is_output());
+    let through = subject.vrs(BaseType::Real, feedthrough);
+    let state_outputs = subject.vrs(BaseType::Real, |v| {
+        v.causality.is_output() && !feedthrough(v)
+    });
     let parameter = subject
         .vrs(BaseType::Real, |v| v.causality == Causality::Parameter)
         .first()
         .copied();
+    let reads = [
+        ("an output with feedthrough", through),
+        ("an output without feedthrough", state_outputs),
+        ("time", vec![0]),
+    ]
+    .into_iter()
+    .chain(parameter.map(|p| ("a parameter", vec![p])))
+    .filter(|(_, vrs)| !vrs.is_empty())
+    .collect::<Vec<_>>();
     for variable in &settable {
-        for (read, vrs) in [("an output", outputs.clone()), ("time", vec![0])]
-            .into_iter()
-            .chain(parameter.map(|p| ("a parameter", vec![p])))
-        {
+        for (read, vrs) in &reads {
+            let after_parameter = variable.causality == Causality::Parameter;
+            let may_differ = after_parameter || *read == "an output with feedthrough";
+            let before = session
+                .get_float64(vrs)
+                .map_err(|status| session.failed(&format!("fmi3GetFloat64 of {read}"), status))?;
             session.log.clear();
             expect(
                 session.set_value(variable, &variable.start),
                 Status::Ok,
                 &format!("setting {} in Step Mode", variable.name),
             )?;
-            let got = session.get_float64(&vrs).err().unwrap_or(Status::Ok);
-            if let Err(error) = refused(
-                &mut session,
-                got,
-                "fmi3GetFloat64",
-                &["Event Mode", "fmi3DoStep"],
-                &format!("fmi3GetFloat64 of {read} after setting {}", variable.name),
-            ) {
-                failures.push(error);
+            let what = format!("fmi3GetFloat64 of {read} after setting {}", variable.name);
+            match session.get_float64(vrs) {
+                Err(got) if may_differ => {
+                    let advice: &[&str] = if !after_parameter && subject.event_mode {
+                        &["Event Mode", "fmi3DoStep"]
+                    } else {
+                        &["fmi3DoStep"]
+                    };
+                    if let Err(error) = refused(&mut session, got, "fmi3GetFloat64", advice, &what)
+                    {
+                        failures.push(error);
+                    }
+                }
+                Ok(values) if may_differ => failures.push(format!(
+                    "{what} was accepted ({values:?}): the values could differ from those of the \
+                     last communication point"
+                )),
+                Ok(values) if values != before => failures.push(format!(
+                    "{what} changed the values read: {before:?} before the Set, {values:?} after"
+                )),
+                Ok(_) => {}
+                Err(status) => failures.push(format!(
+                    "{what} was refused ({}), but the Set cannot change it; log:\n{}",
+                    status.name(),
+                    session.log.dump()
+                )),
             }
             restorer.restore(&mut session)?;
             // After a step, the same Get is accepted.
@@ -2358,7 +2392,7 @@ pub fn get_after_set_in_step_mode(subject: &Subject) -> Result<(), String> {
                 "set",
             )?;
             expect(session.step(), Status::Ok, "fmi3DoStep after the set")?;
-            if let Err(status) = session.get_float64(&vrs) {
+            if let Err(status) = session.get_float64(vrs) {
                 failures.push(format!(
                     "fmi3GetFloat64 of {read} after set + fmi3DoStep: {}; log:\n{}",
                     status.name(),
@@ -2369,6 +2403,7 @@ pub fn get_after_set_in_step_mode(subject: &Subject) -> Result<(), String> {
         }
     }
     // A Set of nothing sets nothing: a Get afterwards is accepted.
+    let outputs = subject.vrs(BaseType::Real, |v| v.causality.is_output());
     expect(session.set_float64(&[], &[]), Status::Ok, "an empty set")?;
     if session.get_float64(&outputs).is_err() {
         failures.push(format!(
@@ -2387,8 +2422,9 @@ pub fn get_after_set_survives_fmu_states(subject: &Subject) -> Result<(), String
     let inputs = subject.select(BaseType::Real, |v| {
         v.causality == Causality::Input && v.settable
     });
-    let outputs = subject.vrs(BaseType::Real, |v| v.causality.is_output());
-    let Some(input) = inputs.first() else {
+    // Only these are refused after an input was set (get_after_set_in_step_mode).
+    let outputs = subject.vrs(BaseType::Real, feedthrough);
+    let (Some(input), false) = (inputs.first(), outputs.is_empty()) else {
         return Ok(());
     };
     let Some(other) = input.other_values() else {

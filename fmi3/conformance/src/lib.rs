@@ -245,44 +245,13 @@ impl Subject {
     }
 }
 
-/// The checks that fail on the `fmi3` runtime as it is, each with the bug it shows (reported to
-/// the runtime's owner, who fixes it and removes the entry). The test suites run every other
-/// check with [`run_all_except`], and these alone in `#[ignore]`d tests.
-pub const KNOWN_RUNTIME_BUGS: &[(&str, &str)] = &[
-    (
-        "outputs_after_a_refusal_are_those_of_the_current_state",
-        "a refused call moves the instance to TerminatedByError, where outputs are never \
-         computed again: after a successful fmi3DoStep fmi3Get returns the outputs of before the \
-         step with the time after it, and in Initialization Mode outputs never computed (0)",
-    ),
-    (
-        "fmu_state_keeps_the_instantiation_promise",
-        "fmi3SetFMUState of a state taken in Event Mode puts an instance instantiated with \
-         eventModeUsed = false in Event Mode (the FMU state does not carry eventModeUsed and \
-         nothing checks it)",
-    ),
-    (
-        "get_after_set_survives_fmu_states",
-        "the refusal of a Get after a Set in Step Mode is not part of the FMU state: \
-         fmi3SetFMUState of a state taken after the Set clears it, and the Get then evaluates \
-         the outputs with the inputs just set, in Step Mode",
-    ),
-];
-
-/// The names of [`KNOWN_RUNTIME_BUGS`].
-pub fn known_runtime_bugs() -> Vec<&'static str> {
-    KNOWN_RUNTIME_BUGS.iter().map(|(name, _)| *name).collect()
-}
-
 /// One check of the suite.
 pub type Check = fn(&Subject) -> Result<(), String>;
 
-/// Runs every check of [`CHECKS`] but those named in `except`; `Err` lists each failed one with
-/// its reason.
-pub fn run_all_except(subject: &Subject, except: &[&str]) -> Result<(), String> {
+/// Runs every check of [`CHECKS`]; `Err` lists each failed one with its reason.
+pub fn run_all(subject: &Subject) -> Result<(), String> {
     let failures: Vec<String> = CHECKS
         .iter()
-        .filter(|(name, _)| !except.contains(name))
         .filter_map(|(name, check)| check(subject).err().map(|e| format!("{name}: {e}")))
         .collect();
     if failures.is_empty() {
@@ -290,11 +259,6 @@ pub fn run_all_except(subject: &Subject, except: &[&str]) -> Result<(), String> 
     } else {
         Err(failures.join("\n\n"))
     }
-}
-
-/// Runs every check of [`CHECKS`]; `Err` lists each failed one with its reason.
-pub fn run_all(subject: &Subject) -> Result<(), String> {
-    run_all_except(subject, &[])
 }
 
 /// Runs the check named `name`.

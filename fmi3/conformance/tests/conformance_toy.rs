@@ -53,16 +53,9 @@ conformance_tests!(
     bad_serialized_states_refused,
     foreign_fmu_state_pointers_refused,
     get_after_set_in_step_mode,
-    #[ignore = "runtime bug: the refusal of a Get after a Set in Step Mode is not part of the \
-                FMU state (set_in_step_mode lives beside the Core): fmi3SetFMUState of a state \
-                taken after the Set clears it, and the Get then evaluates the outputs with the \
-                inputs just set, in Step Mode"]
     get_after_set_survives_fmu_states,
     event_mode_feedthrough,
     enter_event_mode_needs_event_mode_used,
-    #[ignore = "runtime bug: fmi3SetFMUState of a state taken in Event Mode puts an instance \
-                instantiated with eventModeUsed = false in Event Mode (the FMU state does not \
-                carry eventModeUsed and nothing checks it)"]
     fmu_state_keeps_the_instantiation_promise,
     two_instances_interleaved,
     instances_in_threads,
@@ -71,9 +64,6 @@ conformance_tests!(
     debug_logging,
     hash_escaping_and_no_printf,
     unsupported_functions_name_their_flag,
-    #[ignore = "runtime bug: a refused call after a successful fmi3DoStep moves the instance to \
-                TerminatedByError, where outputs are never computed again, so fmi3Get returns \
-                the outputs of before the step with the time after it"]
     outputs_after_a_refusal_are_those_of_the_current_state,
     failed_computation_terminates_keeping_the_last_good_values,
     panic_is_fatal_and_contained,
@@ -83,14 +73,11 @@ conformance_tests!(
 fn every_check_of_the_suite_is_a_test_here() {
     assert_eq!(conformance::CHECKS.len(), 35);
     assert!(conformance::skipped(&subject()).is_empty());
-    for name in conformance::known_runtime_bugs() {
-        assert!(conformance::CHECKS.iter().any(|(check, _)| *check == name));
-    }
 }
 
 #[test]
-fn run_all_but_the_known_runtime_bugs() {
-    conformance::run_all_except(&subject(), &conformance::known_runtime_bugs()).unwrap();
+fn run_all_checks_at_once() {
+    conformance::run_all(&subject()).unwrap();
 }
 
 #[test]
