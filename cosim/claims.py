@@ -27,8 +27,8 @@ Verdicts (yes/no), each with its criterion stated in the output:
 * ``saturation_at_start``: every joint's |U_i| reaches 0.95 u_M,i at some row with t <= 0.1 s.
 * ``nn_bounded``: ‖Ŵ1‖ and ‖Ŵ2‖ are finite at every row, and neither grows at the end: the max
   over the last 20 % of the run is <= 1.1 x the max over the first 80 %.
-* ``near_bounds`` (claimed for case 2): every min margin is > 0 and < 1e-3 (MODEL.md 3: "margins
-  of a few 1e-4").
+* ``near_bounds`` (claimed for case 2): every min margin is > 0 and < 1e-3 (docs/model.md §3:
+  "margins of a few 1e-4").
 
 Every verdict is computed for every case; each carries ``claimed`` (whether the paper makes that
 claim for that case, :data:`PAPER_CLAIMS`), and the summary prints the unclaimed ones in
@@ -72,7 +72,7 @@ CLAIM_CRITERION = {
     "saturation_at_start": f"abs(U_i) >= {SAT_FRACTION:g} u_M,i at some t <= {START_WINDOW:g} s, every joint",
     "nn_bounded": (f"‖Ŵ1‖, ‖Ŵ2‖ finite at every row and max over the last {TAIL_FRACTION:.0%} of the run "
                    f"<= {TAIL_GROWTH:g} x max over the rest"),
-    "near_bounds": f"0 < min margin < {NEAR_BOUND:g} for every joint (MODEL.md 3: a few 1e-4)",
+    "near_bounds": f"0 < min margin < {NEAR_BOUND:g} for every joint (docs/model.md §3: a few 1e-4)",
 }
 #: Which claims the paper makes for which case. Section 4.1 (Figs. 3-6) claims bounds, convergence
 #: within 2 s, saturated voltages and bounded weights; Section 4.2 (Figs. 7-9: positions, errors,

@@ -236,7 +236,7 @@ def parser() -> argparse.ArgumentParser:
     add_scenario_options(pr)
     add_fmi_option(pr)
     pr.add_argument("--ordering", choices=ORDERINGS, default="gauss-seidel",
-                    help="exchange order at each communication point (default gauss-seidel, INTERFACE.md)")
+                    help="exchange order at each communication point (default gauss-seidel, docs/interface.md)")
     pr.add_argument("--out", default="out", help="output folder (default out/)")
     pr.add_argument("--quiet", action="store_true", help="no progress line")
     pr.add_argument("--record-every", type=positive_int, default=None,

@@ -2,14 +2,14 @@
 
 The FMUs are called through their C functions with ctypes (``cosim.fmu``); :func:`run` takes a
 scenario and returns a :class:`RunResult` (the recorded trajectory, or how far it got and why it
-stopped). The closed loop of INTERFACE.md::
+stopped). The closed loop of docs/interface.md::
 
     plant.q[i] -> controller.q[i]   plant.qd[i] -> controller.qd[i]   plant.I[i] -> controller.I[i]
     controller.U[i] -> plant.U[i]
 
 Two orderings of the exchange at each communication point t_k = k h:
 
-``gauss-seidel`` (default, INTERFACE.md "The closed loop"; "controller first")
+``gauss-seidel`` (default, docs/interface.md "The closed loop"; "controller first")
     read plant q, qd, I (t_k) -> set controller inputs -> read controller U (direct
     feedthrough: U(t_k) is computed from the measurements of t_k) -> set plant U ->
     fmi2DoStep(t_k, h) on the controller, then on the plant. U is held over [t_k, t_k + h].

@@ -209,7 +209,7 @@ class FmuUnit:
             raise FmuFailure(self.role, "fmi2Instantiate", 0.0, FMI2_ERROR, log.problems(instance_name))
         # loggingOn = false at fmi2Instantiate, then switch on just the two status categories: a
         # master reports errors and warnings, and logAll/logEvents would send every call through
-        # the Python callback. Errors are logged whatever the categories say (INTERFACE.md).
+        # the Python callback. Errors are logged whatever the categories say (docs/interface.md).
         categories = (c_char_p * 2)(b"logStatusError", b"logStatusWarning")
         self.SetDebugLogging(handle, 1, 2, categories)
         return FmuInstance(self, handle, instance_name, log, callbacks, token)

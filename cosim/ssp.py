@@ -4,7 +4,7 @@ The archive (a zip, docs/ssp.md) holds
 
 * ``SystemStructure.ssd``: system ``closed_loop`` with the components ``plant`` and
   ``controller`` (``resources/fmu_plant.fmu``, ``resources/fmu_controller.fmu``), their
-  connectors, the 12 connections of INTERFACE.md ("The closed loop"), one ParameterBinding per
+  connectors, the 12 connections of docs/interface.md ("The closed loop"), one ParameterBinding per
   component with *every* parameter at the value the scenario uses (case 1: the FMU defaults),
   and a DefaultExperiment (start 0, stop and step of the scenario; the step also as libcosim's
   ``osp:FixedStepAlgorithm baseStepSize`` annotation, which libcosim reads and other tools
@@ -40,7 +40,7 @@ DEFAULT_FMU_DIR = REPO_ROOT / "target" / "fmu"
 DEFAULT_OUT = REPO_ROOT / "target" / "ssp" / "closed_loop.ssp"
 
 JOINTS = (1, 2, 3)
-#: (start component, connector) -> (end component, connector): INTERFACE.md "The closed loop"
+#: (start component, connector) -> (end component, connector): docs/interface.md "The closed loop"
 CONNECTIONS = [(("plant", f"{v}[{i}]"), ("controller", f"{v}[{i}]")) for v in ("q", "qd", "I") for i in JOINTS] + \
               [(("controller", f"U[{i}]"), ("plant", f"U[{i}]")) for i in JOINTS]
 #: outputs exposed as connectors besides the connected ones
