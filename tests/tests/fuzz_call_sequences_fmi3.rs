@@ -15,7 +15,9 @@
 //! fmi3Warning, fmi3Discard or fmi3Fatal; fmi3Error for what it does not support); the state the
 //! instance is in (read without disturbing it) is the one the transition gives, Terminated after
 //! every fmi3Error; every fmi3Error was logged naming the function, under logStatusError, with
-//! every `#` doubled; a Get after a Set in Step Mode without fmi3DoStep in between is refused;
+//! every `#` doubled; a Get after a Set in Step Mode without fmi3DoStep in between is refused
+//! where its values could differ (an output with feedthrough after inputs, anything after a
+//! parameter: docs/fmi3.md);
 //! every Float64 returned with fmi3OK is finite, and `time` is the instance's time.
 //!
 //! Seeded and reproducible: sequence `i` runs from seed `FUZZ_SEED + i` (default seed 5), so a
@@ -65,16 +67,24 @@ struct Handle {
     holds: Option<(State, f64)>,
 }
 
+/// What was set in Step Mode since the last step, the strongest kind kept: after inputs a Get
+/// of an output with direct feedthrough is refused, after a parameter every Get.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Pending {
+    Nothing,
+    Inputs,
+    Parameters,
+}
+
 /// One instance under fuzzing and the fuzzer's model of it.
 struct Fuzzed<'s> {
     session: Session<'s>,
     state: State,
     /// The instance's time, when known.
     time: Option<f64>,
-    /// A Set in Step Mode since the last step: `Some(true)` a Get must be refused,
-    /// `Some(false)` it must not be refused for that reason, `None` unknown (after an FMU state
-    /// was set).
-    set_in_step_mode: Option<bool>,
+    /// What was set in Step Mode since the last step (`None`: unknown, after an FMU state was
+    /// set): a Get must then be refused where its values could differ (docs/fmi3.md).
+    set_in_step_mode: Option<Pending>,
     /// Live FMU states of this instance.
     handles: Vec<Handle>,
     /// Pointers of freed FMU states (only passed, never dereferenced by the FMU).
@@ -107,7 +117,7 @@ fn new_instance<'s>(subject: &'s Subject, rng: &mut ChaCha8Rng) -> Result<Fuzzed
         session,
         state: State::Instantiated,
         time: Some(0.0),
-        set_in_step_mode: Some(false),
+        set_in_step_mode: Some(Pending::Nothing),
         handles: Vec::new(),
         freed: Vec::new(),
         blobs: Vec::new(),
@@ -187,6 +197,8 @@ struct Outcome {
     /// A Get or Set that named value references (for the Get-after-Set rule: a Set of nothing
     /// sets nothing, and a Get of nothing reads nothing).
     named_values: bool,
+    /// The value references a Get or Set named.
+    named: Vec<u32>,
     /// The arguments break a rule checked before anything is computed (a NaN or infinite
     /// communication point or start time, h not finite and > 0, nValues not the elements
     /// named): the call may only be refused.
@@ -206,6 +218,7 @@ fn outcome(function: Function, status: Option<Status>, what: String) -> Outcome 
         freed: false,
         reals: None,
         named_values: false,
+        named: Vec::new(),
         bad_arguments: false,
         new_time: None,
         violation: None,
@@ -229,6 +242,7 @@ fn set_inputs(rng: &mut ChaCha8Rng, s: &mut Session<'_>) -> Outcome {
         format!("fmi3SetFloat64(inputs {vrs:?}) (progress)"),
     );
     o.named_values = !vrs.is_empty();
+    o.named.clone_from(&vrs);
     o
 }
 
@@ -287,6 +301,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
                         "fmi3GetFloat64(outputs) (progress)".into(),
                     );
                     o.named_values = !vrs.is_empty();
+                    o.named.clone_from(&vrs);
                     o.reals = result.ok().map(|values| (vrs, values));
                     o
                 }
@@ -297,7 +312,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
                 ),
             },
             State::StepMode => {
-                if f.set_in_step_mode == Some(false) && rng.random_bool(0.5) {
+                if f.set_in_step_mode == Some(Pending::Nothing) && rng.random_bool(0.5) {
                     return set_inputs(rng, s);
                 }
                 let point = s.time;
@@ -414,6 +429,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
                 format!("fmi3SetFloat64({vrs:?}, {values:?})"),
             );
             o.named_values = !vrs.is_empty();
+            o.named.clone_from(&vrs);
             o.bad_arguments = n != subject.elements_of(&vrs);
             o
         }
@@ -443,6 +459,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
             );
             o.bad_arguments = n != subject.elements_of(&vrs);
             o.named_values = !vrs.is_empty();
+            o.named.clone_from(&vrs);
             o.reals = result.ok().map(|values| (vrs, values));
             o
         }
@@ -492,6 +509,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
                 format!("{function}({vrs:?}, {shown})"),
             );
             o.named_values = !vrs.is_empty();
+            o.named.clone_from(&vrs);
             o.bad_arguments = n != subject.elements_of(&vrs);
             o
         }
@@ -510,6 +528,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
             );
             o.bad_arguments = n != subject.elements_of(&vrs);
             o.named_values = !vrs.is_empty();
+            o.named.clone_from(&vrs);
             o
         }
         // NULL pointers (and scratch arrays) with a random length, for any function.
@@ -538,6 +557,7 @@ fn random_call(rng: &mut ChaCha8Rng, f: &mut Fuzzed<'_>, foreign: sys::fmi3FMUSt
             );
             // The scratch value references are 0 (time), the scratch Float64 values 0.0.
             o.named_values = n > 0;
+            o.named = vec![0; n];
             o.new_time = match function {
                 Function::DoStep => Some(s.time),
                 Function::EnterInitializationMode => Some(s.time),
@@ -893,11 +913,21 @@ fn check(
     }
     // FMI 3.0 section 4.2.1: no Get after a Set in Step Mode without fmi3DoStep in between (of
     // value references: a Get of nothing reads nothing).
+    let reads_feedthrough = outcome.named.iter().any(|&vr| {
+        f.session
+            .subject
+            .variable(vr)
+            .is_some_and(|v| v.causality.feeds_through())
+    });
     let get_after_set = allowed
         && state == State::StepMode
         && is_get(function)
         && outcome.named_values
-        && f.set_in_step_mode == Some(true);
+        && match f.set_in_step_mode {
+            Some(Pending::Parameters) => true,
+            Some(Pending::Inputs) => reads_feedthrough,
+            Some(Pending::Nothing) | None => false,
+        };
     if get_after_set {
         coverage.get_after_set_refused += 1;
         if status != Status::Error {
@@ -995,29 +1025,40 @@ fn check(
             }
             Function::DoStep => {
                 f.time = outcome.new_time;
-                f.set_in_step_mode = Some(false);
+                f.set_in_step_mode = Some(Pending::Nothing);
             }
             Function::Reset => {
                 f.time = Some(0.0);
-                f.set_in_step_mode = Some(false);
+                f.set_in_step_mode = Some(Pending::Nothing);
             }
             Function::SetFMUState => {
                 f.time = outcome.restored.flatten().map(|(_, time)| time);
                 f.set_in_step_mode = None;
             }
             Function::EnterEventMode | Function::ExitInitializationMode => {
-                f.set_in_step_mode = Some(false);
+                f.set_in_step_mode = Some(Pending::Nothing);
             }
             Function::SetFloat64 | Function::SetInt64 | Function::SetBoolean
                 if now == State::StepMode && outcome.named_values =>
             {
-                f.set_in_step_mode = Some(true);
+                let parameter = outcome.named.iter().any(|&vr| {
+                    f.session
+                        .subject
+                        .variable(vr)
+                        .is_some_and(|v| v.causality == Causality::Parameter)
+                });
+                let kind = if parameter {
+                    Pending::Parameters
+                } else {
+                    Pending::Inputs
+                };
+                f.set_in_step_mode = f.set_in_step_mode.map(|pending| pending.max(kind));
             }
             _ => {}
         }
     }
     if now == State::EventMode {
-        f.set_in_step_mode = Some(false);
+        f.set_in_step_mode = Some(Pending::Nothing);
     }
     f.state = now;
     Ok(())
