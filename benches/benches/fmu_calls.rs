@@ -1,7 +1,7 @@
 //! Criterion micro-benchmarks (`cargo bench -p fmu_benches`; CI runs `-- --test`, one pass of
 //! each). Every FMU figure goes through the C ABI of the packaged `target/fmu/*.fmu` (its `.so`
-//! loaded by `fmu_benches::fmi` on `fmi2_conformance::Api`), replaying case 1 from the monolithic loop so that
-//! a unit sees exactly the states and inputs of the closed loop:
+//! loaded by the thin importer `fmi2_conformance::thin`), replaying case 1 from the monolithic
+//! loop so that a unit sees exactly the states and inputs of the closed loop:
 //!
 //! - `controller/output_evaluation`: fmi2SetReal(q, qd, I) + fmi2GetReal(U), the direct
 //!   feedthrough evaluation at t_k;
@@ -23,13 +23,13 @@ use controller_fmu::ControllerFmu;
 use controller_model::HoldFactors;
 use controller_model::{advance_adaptation, evaluate, reference_in_use, Measurement};
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmu_benches::fmi::{Fmu, Instance};
+use fmi2_conformance::thin::{Fmu, Instance, Scalar};
 use fmu_benches::{measured, packaged_fmu, per_joint, Replay};
 use nalgebra::Vector3;
 use plant_fmu::PlantFmu;
 use plant_model::{PlantInputs, PlantState};
 use system_tests::closed_loop::{sampled_step, ClosedLoopSetup};
-use system_tests::scenario::{ScalarValue, Scenario};
+use system_tests::scenario::Scenario;
 
 /// Simulated time replayed (then the instance restarts at t = 0, untimed): the whole of case 1.
 const REPLAY_SECONDS: f64 = 10.0;
@@ -66,7 +66,7 @@ fn plant_at<'a>(fmu: &'a Fmu, replay: &Replay, k: usize) -> Instance<'a> {
         .unwrap_or_else(|e| panic!("{e}"));
     for (name, value) in names.zip(replay.x[k]) {
         instance
-            .set_by_name(&name, ScalarValue::Real(value))
+            .set_by_name(&name, Scalar::Real(value))
             .unwrap_or_else(|e| panic!("{e}"));
     }
     instance

@@ -6,21 +6,17 @@
 //! - `src/bin/callgrind_steps.rs`: the harness `scripts/callgrind_counts.sh` runs under
 //!   callgrind for instruction counts per fmi2DoStep.
 //!
-//! This crate calls C function pointers of dynamically loaded FMUs, so it opts out of the
-//! workspace's `unsafe_code = "deny"`; every `unsafe` block is in [`fmi`], whose functions come
-//! from the workspace's one FMI 2.0 importer, `fmi2_conformance::Api`.
-#![allow(unsafe_code)]
-
-pub mod fmi;
+//! The FMUs are called through the thin importer of the conformance suite
+//! ([`fmi2_conformance::thin`]: plain function pointers, no per-call allocation), which holds
+//! every `unsafe` block: this crate keeps the workspace's `unsafe_code = "deny"`.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use fmi2_conformance::thin::{Fmu, Instance, Scalar};
 use model_description::VariableTable;
-use system_tests::scenario::{assignments, Scenario};
-
-use crate::fmi::{Fmu, Instance};
+use system_tests::scenario::{assignments, ScalarValue, Scenario};
 
 pub use system_tests::master::{measured, per_joint};
 
@@ -46,7 +42,12 @@ pub fn apply_section<M>(
     entries: &BTreeMap<String, toml::Value>,
 ) -> Result<(), String> {
     for assignment in assignments(table, entries)? {
-        instance.set_by_name(&assignment.name, assignment.value)?;
+        let value = match assignment.value {
+            ScalarValue::Real(x) => Scalar::Real(x),
+            ScalarValue::Integer(i) => Scalar::Integer(i),
+            ScalarValue::Boolean(b) => Scalar::Boolean(b),
+        };
+        instance.set_by_name(&assignment.name, value)?;
     }
     Ok(())
 }

@@ -1,17 +1,17 @@
-//! The benchmarks' importer (`fmu_benches::fmi`, on `fmi2_conformance::Api`) against the
-//! packaged FMUs (`cargo fmu` first): what it reads from the archive agrees with the FMUs' own
-//! variable tables, a refused call comes back as an error carrying the FMU's log line, and its
-//! closed loop (`ThinLoop`, scenario sections applied by `apply_section`) steps bit-equal to the
-//! one of `system_tests::master` on the `fmi` crate's importer, an independent implementation.
+//! The benchmarks' importer (`fmi2_conformance::thin`) against the packaged FMUs (`cargo fmu`
+//! first): what it reads from the archive agrees with the FMUs' own variable tables, a refused
+//! call comes back as an error carrying the FMU's log line, and its closed loop (`ThinLoop`,
+//! scenario sections applied by `apply_section`) steps bit-equal to the one of
+//! `system_tests::master` on the `fmi` crate's importer, an independent implementation.
 #![allow(clippy::expect_used)] // a failed expectation is the test failure
 
 use controller_fmu::ControllerFmu;
 use fmi2::FmuModel;
-use fmu_benches::fmi::Fmu;
+use fmi2_conformance::thin::{Fmu, Scalar};
 use fmu_benches::{measured, packaged_fmu, per_joint, ThinLoop};
 use plant_fmu::PlantFmu;
 use system_tests::master::{ClosedLoop, Unit};
-use system_tests::scenario::{ScalarValue, Scenario};
+use system_tests::scenario::Scenario;
 
 fn load(model_identifier: &str) -> Fmu {
     let path = packaged_fmu(model_identifier).expect("the packaged FMU (run `cargo fmu`)");
@@ -69,12 +69,12 @@ fn a_refused_call_reports_the_fmus_log() {
     );
     // A value of the wrong type is refused before any call.
     let error = instance
-        .set_by_name("q0[1]", ScalarValue::Boolean(true))
+        .set_by_name("q0[1]", Scalar::Boolean(true))
         .expect_err("a Boolean for a Real");
     assert!(error.contains("q0[1]"), "{error}");
     instance.enter_initialization(1.0).expect("initialization");
     instance
-        .set_by_name("q0[1]", ScalarValue::Real(-1.0))
+        .set_by_name("q0[1]", Scalar::Real(-1.0))
         .expect("a Real for a Real");
     instance.exit_initialization().expect("exit initialization");
     instance.do_step(0.0, 1e-4).expect("a step");

@@ -9,7 +9,7 @@
 
 use std::process::ExitCode;
 
-use fmu_benches::fmi::Fmu;
+use fmi2_conformance::thin::Fmu;
 use fmu_benches::{packaged_fmu, ThinLoop};
 use system_tests::closed_loop::{run_sampled, ClosedLoopSetup};
 use system_tests::scenario::Scenario;

@@ -20,6 +20,9 @@
 //! Checks that need a failed computation or a panic run only when the subject says how to
 //! provoke one ([`Subject::provoke_failure`], [`Subject::provoke_panic`]); otherwise they pass
 //! trivially and [`skipped`] names them.
+//!
+//! [`thin`] is the same importer without the suite: a packaged `.fmu` loaded and called through
+//! the plain function pointers, safe to use, for masters that measure the FMUs.
 
 #![allow(unsafe_code)]
 
@@ -27,6 +30,7 @@ mod api;
 mod checks;
 mod recorder;
 mod session;
+pub mod thin;
 
 pub use api::{Api, Symbols};
 pub use checks::{foreign_instance_handles_refused, CHECKS};

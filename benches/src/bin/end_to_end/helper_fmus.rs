@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fmu_benches::fmi::preload_global;
+use fmi2_conformance::thin::preload_global;
 use fmu_benches::repo_root;
 
 use crate::python::E2e;

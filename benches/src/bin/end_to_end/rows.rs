@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use fmi::fmi2::instance::Common;
-use fmu_benches::fmi::Fmu;
+use fmi2_conformance::thin::Fmu;
 use fmu_benches::{median, packaged_fmu, timed, ThinLoop};
 use system_tests::closed_loop::{
     continuous_settings, run_continuous, run_sampled, ClosedLoopSetup, Sample,

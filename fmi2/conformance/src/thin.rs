@@ -1,14 +1,16 @@
-//! The benchmarks' view of a packaged `.fmu`: its exported C functions called through plain
-//! function pointers, with nothing in between (no per-call allocation, no status translation
-//! beyond `!= fmi2OK`), so that what the benchmarks measure is the FMU's own cost plus one
-//! indirect call.
+//! A thin importer of packaged FMI 2.0 FMUs, for masters that measure the FMUs (the
+//! benchmarks of `fmu_benches`): the exported C functions called through the plain function
+//! pointers of [`Api`], with nothing in between (no per-call allocation, no status translation
+//! beyond `!= fmi2OK`), so that what is measured is the FMU's own cost plus one indirect call.
+//! Its callers keep no `unsafe` of their own: every `unsafe` block is here.
 //!
-//! The functions come from the workspace's one hand-written FMI 2.0 importer,
-//! [`fmi2_conformance::Api`] (typed by the fmi-sys typedefs), and messages go to its real
-//! variadic C logger ([`LogRecorder`]); a failed call reports what the FMU logged.
-//! [`Fmu::load`] unpacks the archive and reads `modelDescription.xml` with the `fmi` crate (into
-//! a temporary folder, removed on drop) for the GUID, the model identifier and the value
-//! references, and loads `binaries/linux64/<id>.so`.
+//! Messages go to the suite's real variadic C logger ([`LogRecorder`]); a failed call reports
+//! what the FMU logged. [`Fmu::load`] unpacks the archive and reads `modelDescription.xml` with
+//! the `fmi` crate (into a temporary folder, removed on drop) for the GUID, the model identifier
+//! and the value references, and loads `binaries/linux64/<id>.so`.
+//!
+//! Loading an FMU runs its binary, which is trusted to implement the FMI 2.0 C functions with
+//! their signatures, as every master trusts the FMUs it is given: load only FMUs you would run.
 
 use std::collections::HashMap;
 use std::ffi::CString;
@@ -18,13 +20,22 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::schema::ScalarVariableElement;
 use fmi::traits::FmiImport;
 use fmi2::status::Status;
-use fmi2_conformance::{Api, LogRecorder, Symbols};
 use fmi_sys::fmi2 as sys;
 use model_description::BaseType;
-use system_tests::scenario::ScalarValue;
+
+use crate::{Api, LogRecorder, Symbols};
 
 /// Set to echo everything each instance logged when it is freed (not only with a failed call).
 pub const ECHO_LOG_VARIABLE: &str = "FMU_BENCHES_ECHO_LOG";
+
+/// One value to set by name, of the type of the variable it goes to (an Enumeration takes an
+/// Integer).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Scalar {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+}
 
 /// A loaded FMU (its unpacked folder lives as long as it does).
 pub struct Fmu {
@@ -39,10 +50,12 @@ pub struct Fmu {
     resource_uri: CString,
 }
 
-/// Opens a shared library with RTLD_NOW | RTLD_GLOBAL (so that a library loaded later can use
-/// its symbols: the pythonfmu export library expects libpython's symbols to be there).
+/// Opens a shared library with RTLD_NOW | RTLD_GLOBAL and keeps it loaded, so that a library
+/// loaded later can use its symbols (the pythonfmu export library expects libpython's symbols
+/// to be there). Loading runs the library's initializers: name only a library you would run.
 pub fn preload_global(path: &Path) -> Result<(), String> {
-    // SAFETY: loading a library runs its initializers; the caller names a trusted library.
+    // SAFETY: loading a library runs its initializers, which is what the caller asks for (the
+    // contract above); nothing of the library is called or read here.
     let library = unsafe {
         libloading::os::unix::Library::open(
             Some(path),
@@ -86,7 +99,8 @@ impl Fmu {
             .map(|relative| import.archive_path().join(relative))
             .map_err(|e| format!("{}: {e}", fmu.display()))?;
         // SAFETY: loading runs the library's initializers and trusts its `fmi2*` exports to
-        // have the FMI 2.0 C signatures: the benchmarks load only the FMUs they measure.
+        // have the FMI 2.0 C signatures: the binary of an FMU archive the caller chose to load
+        // (the contract of this module).
         let api = unsafe { Api::load(&library) }?;
         let resource_uri = CString::new(import.canonical_resource_path_string())
             .map_err(|e| format!("{}: resource location: {e}", fmu.display()))?;
@@ -230,21 +244,21 @@ impl Instance<'_> {
 
     /// Sets one variable by name, through the setter of its declared type; `value` must be of
     /// that type (an Enumeration takes an Integer).
-    pub fn set_by_name(&mut self, name: &str, value: ScalarValue) -> Result<(), String> {
+    pub fn set_by_name(&mut self, name: &str, value: Scalar) -> Result<(), String> {
         let (vr, base) = self.fmu.variable(name)?;
         let id = &self.fmu.model_identifier;
         let status = match (base, value) {
             // SAFETY: one value reference and one value.
-            (BaseType::Real, ScalarValue::Real(x)) => unsafe {
+            (BaseType::Real, Scalar::Real(x)) => unsafe {
                 (self.functions.set_real)(self.component, &vr, 1, &x)
             },
-            (BaseType::Integer, ScalarValue::Integer(i)) => {
+            (BaseType::Integer, Scalar::Integer(i)) => {
                 let i = i32::try_from(i)
                     .map_err(|_| format!("{id}: {name} = {i} is not an fmi2Integer"))?;
                 // SAFETY: one value reference and one value.
                 unsafe { (self.functions.set_integer)(self.component, &vr, 1, &i) }
             }
-            (BaseType::Boolean, ScalarValue::Boolean(b)) => {
+            (BaseType::Boolean, Scalar::Boolean(b)) => {
                 let b = sys::fmi2Boolean::from(b);
                 // SAFETY: one value reference and one value.
                 unsafe { (self.functions.set_boolean)(self.component, &vr, 1, &b) }
@@ -258,6 +272,7 @@ impl Instance<'_> {
         self.check("fmi2Set*", status)
     }
 
+    /// fmi2SetReal of the first `min(vr.len(), values.len())` pairs.
     #[inline]
     pub fn set_real(&mut self, vr: &[u32], values: &[f64]) -> Result<(), String> {
         let n = vr.len().min(values.len());
@@ -271,6 +286,7 @@ impl Instance<'_> {
         }
     }
 
+    /// fmi2GetReal of the first `min(vr.len(), values.len())` pairs.
     #[inline]
     pub fn get_real(&mut self, vr: &[u32], values: &mut [f64]) -> Result<(), String> {
         let n = vr.len().min(values.len());
@@ -285,6 +301,7 @@ impl Instance<'_> {
         }
     }
 
+    /// fmi2DoStep(time, h, noSetFMUStatePriorToCurrentPoint = true).
     #[inline]
     pub fn do_step(&mut self, time: f64, h: f64) -> Result<(), String> {
         // SAFETY: a live component of this library.
