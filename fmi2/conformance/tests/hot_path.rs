@@ -1,4 +1,6 @@
-//! The hot path allocates nothing, and fmi2FreeInstance frees every copy of the model.
+//! The hot path allocates nothing, and fmi2FreeInstance frees every copy of the model (the toy;
+//! the plant's and the controller's hot paths over case 1: `hot_path_plant.rs`,
+//! `hot_path_controller.rs`).
 //!
 //! One `#[test]` in this binary: the live-model count is process-wide, so nothing else may run
 //! alongside.

@@ -1,4 +1,5 @@
-//! The hot loop the no-allocation tests count (with `test_support::CountingAllocator`).
+//! The hot loop the no-allocation tests of the plant and the controller count (with
+//! `test_support::CountingAllocator`): `hot_path_plant.rs`, `hot_path_controller.rs`.
 //!
 //! Why in-process and not on the packaged `.so`: a cdylib has its own Rust global allocator
 //! (System malloc), which a `#[global_allocator]` of the loading test binary never sees. So each

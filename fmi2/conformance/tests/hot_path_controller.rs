@@ -1,14 +1,15 @@
 //! No heap allocation in the controller FMU's fmi2SetReal, fmi2GetReal (output evaluation) and
 //! fmi2DoStep after initialization, over the whole of case 1 (100 000 steps; the measurements
 //! replayed from the monolithic loop, so the controller computes exactly the closed loop's U).
-//! Why this is the shipped code: `common/mod.rs`.
+//! Why this is the shipped code: `hot_loop/mod.rs`.
 // `export_fmu!` defines the FMU's `unsafe extern "C"` functions in this binary.
 #![allow(unsafe_code)]
 
-mod common;
+mod case1;
+mod hot_loop;
 
+use case1::{measured, per_joint};
 use controller_fmu::ControllerFmu;
-use fmu_benches::{measured, per_joint, Replay};
 
 fmi2::export_fmu!(controller_fmu::ControllerFmu);
 
@@ -17,15 +18,15 @@ static ALLOCATOR: test_support::CountingAllocator = test_support::CountingAlloca
 
 #[test]
 fn controller_hot_path_allocates_nothing() {
-    let replay = Replay::case1(10.0).expect("the monolithic loop runs case 1");
+    let replay = case1::replay();
     let subject = fmi2_conformance::Subject::from_table(
         fmi2_conformance::linked_api!(),
         fmi2::guid::<ControllerFmu>(),
         <ControllerFmu as fmi2::FmuModel>::table(),
     );
-    let inputs = common::vrs(&subject, &measured());
-    let outputs = common::vrs(&subject, &per_joint("U"));
-    let (allocations, last) = common::count_hot_loop::<ControllerFmu>(
+    let inputs = hot_loop::vrs(&subject, &measured());
+    let outputs = hot_loop::vrs(&subject, &per_joint("U"));
+    let (allocations, last) = hot_loop::count_hot_loop::<ControllerFmu>(
         fmi2_conformance::linked_api!(),
         &inputs,
         &|k| replay.x[k].to_vec(),

@@ -1,13 +1,14 @@
 //! No heap allocation in the plant FMU's fmi2SetReal, fmi2GetReal and fmi2DoStep after
 //! initialization, over the whole of case 1 (100 000 steps; U replayed from the monolithic
 //! loop, so the plant goes through exactly the states of the closed loop). Why this is the
-//! shipped code: `common/mod.rs`.
+//! shipped code: `hot_loop/mod.rs`.
 // `export_fmu!` defines the FMU's `unsafe extern "C"` functions in this binary.
 #![allow(unsafe_code)]
 
-mod common;
+mod case1;
+mod hot_loop;
 
-use fmu_benches::{measured, per_joint, Replay};
+use case1::{measured, per_joint};
 use plant_fmu::PlantFmu;
 
 fmi2::export_fmu!(plant_fmu::PlantFmu);
@@ -17,15 +18,15 @@ static ALLOCATOR: test_support::CountingAllocator = test_support::CountingAlloca
 
 #[test]
 fn plant_hot_path_allocates_nothing() {
-    let replay = Replay::case1(10.0).expect("the monolithic loop runs case 1");
+    let replay = case1::replay();
     let subject = fmi2_conformance::Subject::from_table(
         fmi2_conformance::linked_api!(),
         fmi2::guid::<PlantFmu>(),
         <PlantFmu as fmi2::FmuModel>::table(),
     );
-    let inputs = common::vrs(&subject, &per_joint("U"));
-    let outputs = common::vrs(&subject, &measured());
-    let (allocations, last) = common::count_hot_loop::<PlantFmu>(
+    let inputs = hot_loop::vrs(&subject, &per_joint("U"));
+    let outputs = hot_loop::vrs(&subject, &measured());
+    let (allocations, last) = hot_loop::count_hot_loop::<PlantFmu>(
         fmi2_conformance::linked_api!(),
         &inputs,
         &|k| replay.u[k].to_vec(),
