@@ -6,9 +6,13 @@
 //! - `src/bin/callgrind_steps.rs`: the harness `scripts/callgrind_counts.sh` runs under
 //!   callgrind for instruction counts per fmi2DoStep.
 //!
-//! The FMUs are called through the thin importer of the conformance suite
-//! ([`fmi2_conformance::thin`]: plain function pointers, no per-call allocation), which holds
-//! every `unsafe` block: this crate keeps the workspace's `unsafe_code = "deny"`.
+//! The FMUs are called through the thin importers of the conformance suites
+//! ([`fmi2_conformance::thin`], [`fmi3_conformance::thin`]: plain function pointers, no
+//! per-call allocation), which hold every `unsafe` block: this crate keeps the workspace's
+//! `unsafe_code = "deny"`. [`ThinLoop`] is the closed loop of the FMI 2.0 FMUs over it,
+//! [`thin_fmi3::ThinLoopFmi3`] that of the FMI 3.0 FMUs.
+
+pub mod thin_fmi3;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

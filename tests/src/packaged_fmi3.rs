@@ -35,8 +35,12 @@ pub fn fmu_path_fmi3(model_identifier: &str) -> Result<PathBuf, String> {
 
 /// One file of a packaged FMI 3.0 FMU.
 pub fn fmu_entry(model_identifier: &str, name: &str) -> Result<Vec<u8>, String> {
-    let fmu = fmu_path_fmi3(model_identifier)?;
-    let file = std::fs::File::open(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
+    archive_entry(&fmu_path_fmi3(model_identifier)?, name)
+}
+
+/// One file of the FMI 3.0 FMU archive `fmu`.
+pub fn archive_entry(fmu: &Path, name: &str) -> Result<Vec<u8>, String> {
+    let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut archive =
         zip::ZipArchive::new(file).map_err(|e| format!("{} is not a zip: {e}", fmu.display()))?;
     let mut entry = archive
@@ -53,10 +57,12 @@ pub fn fmu_entry(model_identifier: &str, name: &str) -> Result<Vec<u8>, String> 
 /// name of its own, unique per process and call, and renamed, so that a library already loaded
 /// from that path, by another thread or process, keeps its own complete file).
 pub fn shared_library(model_identifier: &str) -> Result<PathBuf, String> {
-    let bytes = fmu_entry(
-        model_identifier,
-        &format!("binaries/x86_64-linux/{model_identifier}.so"),
-    )?;
+    shared_library_of(&fmu_path_fmi3(model_identifier)?, model_identifier)
+}
+
+/// [`shared_library`] of the FMU archive `fmu` (of model identifier `model_identifier`).
+pub fn shared_library_of(fmu: &Path, model_identifier: &str) -> Result<PathBuf, String> {
+    let bytes = archive_entry(fmu, &format!("binaries/x86_64-linux/{model_identifier}.so"))?;
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/robustness/fmi3");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let path = dir.join(format!("{model_identifier}.so"));
@@ -73,7 +79,12 @@ pub fn shared_library(model_identifier: &str) -> Result<PathBuf, String> {
 
 /// The instantiationToken of the packaged FMU's modelDescription.xml.
 pub fn packaged_token(model_identifier: &str) -> Result<String, String> {
-    let xml = fmu_entry(model_identifier, "modelDescription.xml")?;
+    token_of(&fmu_path_fmi3(model_identifier)?)
+}
+
+/// The instantiationToken of the modelDescription.xml of the FMU archive `fmu`.
+pub fn token_of(fmu: &Path) -> Result<String, String> {
+    let xml = archive_entry(fmu, "modelDescription.xml")?;
     let xml = String::from_utf8(xml).map_err(|e| format!("modelDescription.xml: {e}"))?;
     let start = xml
         .find("instantiationToken=\"")
@@ -89,8 +100,15 @@ pub fn packaged_token(model_identifier: &str) -> Result<String, String> {
 /// the token of its description (checked against the one its table gives) and its variable
 /// table.
 pub fn subject(model_identifier: &str) -> Result<Subject, String> {
-    let api = Api::load_workspace_fmu(shared_library(model_identifier)?)?;
-    let token = packaged_token(model_identifier)?;
+    subject_of(&fmu_path_fmi3(model_identifier)?, model_identifier)
+}
+
+/// [`subject`] of the FMU archive `fmu` (e.g. packaged elsewhere with `cargo fmu --out`), which
+/// must be the FMU `model_identifier` of this workspace. One build of it per process: every
+/// build is extracted to the same path, which the dynamic loader maps once.
+pub fn subject_of(fmu: &Path, model_identifier: &str) -> Result<Subject, String> {
+    let api = Api::load_workspace_fmu(shared_library_of(fmu, model_identifier)?)?;
+    let token = token_of(fmu)?;
     let (expected, subject) = match model_identifier {
         "fmu_plant" => (
             fmi3::instantiation_token::<plant_fmu::PlantFmu>(),

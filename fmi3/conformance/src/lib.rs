@@ -27,6 +27,9 @@
 //! provoke one ([`Subject::provoke_failure`], [`Subject::provoke_panic`]); otherwise they pass
 //! trivially and [`skipped`] names them. Checks that need Event Mode run on an FMU with
 //! `hasEventMode = true`; on one without, they check that Event Mode is refused.
+//!
+//! [`thin`] is the same importer without the suite: an instance of a subject called through the
+//! plain function pointers, safe to use, for masters that measure the FMUs.
 
 #![allow(unsafe_code)]
 
@@ -35,6 +38,7 @@ mod calls;
 mod checks;
 mod recorder;
 mod session;
+pub mod thin;
 
 pub use api::{Api, Inner, Of, Symbols, NAMES};
 pub use calls::{call_benign, Benign};
