@@ -9,6 +9,14 @@
 //!   per communication step (target ≤ 1 µs);
 //! - `plant/do_step/h=1e-4` and `h=1e-3`: fmi2SetReal(U) + fmi2DoStep (target ≤ 2 µs at 1e-4);
 //!   `plant/set_real_U` alone, to subtract;
+//! - `controller_fmi3/*` and `plant_fmi3/*`: the same replay through the FMI 3.0 binaries of
+//!   `target/fmu/fmi3/*.fmu` (`binaries/x86_64-linux/<id>.so`, over the thin importer
+//!   `fmi3_conformance::thin`): `event_mode/output_evaluation` (fmi3EnterEventMode,
+//!   fmi3SetFloat64(q, qd, I), fmi3GetFloat64(U), fmi3UpdateDiscreteStates, fmi3EnterStepMode)
+//!   and `event_mode/eval+do_step` (the same plus fmi3DoStep), the controller's communication
+//!   step with Event Mode; `step_mode/set+do_step+get` (fmi3SetFloat64(q, qd, I), fmi3DoStep,
+//!   fmi3GetFloat64(U)), its step in Step Mode only; `plant_fmi3/do_step/h=1e-4`
+//!   (fmi3SetFloat64(U) + fmi3DoStep) and `plant_fmi3/set_float64_U` alone;
 //! - `closed_loop/sampled_step`: one step of the monolithic loop
 //!   (`system_tests::closed_loop::sampled_step`), the floor;
 //! - `pure/*`: `plant_model::step` and `controller_model::evaluate` called directly.
@@ -24,6 +32,8 @@ use controller_model::HoldFactors;
 use controller_model::{advance_adaptation, evaluate, reference_in_use, Measurement};
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi2_conformance::thin::{Fmu, Instance, Scalar};
+use fmi3_conformance::Subject;
+use fmu_benches::thin_fmi3::fmi3_subject;
 use fmu_benches::{measured, packaged_fmu, per_joint, Replay};
 use nalgebra::Vector3;
 use plant_fmu::PlantFmu;
@@ -250,6 +260,228 @@ fn plant_benches(c: &mut Criterion, replay: &Replay) {
     group.finish();
 }
 
+fn fmi3_fmu(id: &str) -> Option<Subject> {
+    match fmi3_subject(id, None) {
+        Ok(subject) => Some(subject),
+        Err(message) => {
+            eprintln!("fmu_calls: skipping the FMI 3.0 {id} benchmarks: {message}");
+            None
+        }
+    }
+}
+
+/// An FMI 3.0 instance initialized at t = 0 and in Step Mode (with Event Mode: entered after
+/// initialization, so that every timed step starts as the later ones do, in Step Mode).
+fn initialized3<'s>(
+    subject: &'s Subject,
+    name: &str,
+    event_mode: bool,
+) -> fmi3_conformance::thin::Instance<'s> {
+    let mut instance = fmi3_conformance::thin::Instance::instantiate(subject, name, event_mode)
+        .unwrap_or_else(|e| panic!("{e}"));
+    instance
+        .enter_initialization(0.0, Some(REPLAY_SECONDS + 1.0))
+        .and_then(|()| instance.exit_initialization())
+        .unwrap_or_else(|e| panic!("{e}"));
+    if event_mode {
+        instance.enter_step_mode().unwrap_or_else(|e| panic!("{e}"));
+    }
+    instance
+}
+
+/// A replaying FMI 3.0 instance: `k` is the next step; at the end of the replay it starts over
+/// with a fresh instance at t = 0 (outside the timed part).
+struct Cursor3<'s> {
+    subject: &'s Subject,
+    name: &'static str,
+    event_mode: bool,
+    instance: fmi3_conformance::thin::Instance<'s>,
+    k: usize,
+    end: usize,
+}
+
+impl<'s> Cursor3<'s> {
+    fn new(subject: &'s Subject, name: &'static str, event_mode: bool, end: usize) -> Self {
+        Cursor3 {
+            subject,
+            name,
+            event_mode,
+            instance: initialized3(subject, name, event_mode),
+            k: 0,
+            end,
+        }
+    }
+
+    /// Restarts when the replay is used up.
+    fn wrap(&mut self) {
+        if self.k >= self.end {
+            self.instance = initialized3(self.subject, self.name, self.event_mode);
+            self.k = 0;
+        }
+    }
+
+    /// Steps left before the next restart.
+    fn left(&self) -> usize {
+        self.end - self.k
+    }
+}
+
+/// The value references of the FMI 3.0 arrays `names`.
+fn fmi3_vrs(subject: &Subject, names: &[&str]) -> Vec<u32> {
+    names
+        .iter()
+        .map(|name| {
+            subject
+                .named(name)
+                .unwrap_or_else(|| panic!("{} has no {name}", subject.model_identifier))
+                .vr
+        })
+        .collect()
+}
+
+fn controller_fmi3_benches(c: &mut Criterion, replay: &Replay) {
+    let Some(subject) = fmi3_fmu("fmu_controller") else {
+        return;
+    };
+    let inputs = fmi3_vrs(&subject, &["q", "qd", "I"]);
+    let u_vr = fmi3_vrs(&subject, &["U"]);
+    let h = replay.h;
+    let end = replay.steps();
+    let mut group = c.benchmark_group("controller_fmi3");
+    let mut u = [0.0; 3];
+
+    // The output evaluation at t_k with Event Mode, timed on its own as the FMI 2.0 one (two
+    // clock reads included); the fmi3DoStep to t_k+1 is outside the timed part.
+    let mut cursor = Cursor3::new(&subject, "controller", true, end);
+    group.bench_function("event_mode/output_evaluation", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            for _ in 0..iters {
+                cursor.wrap();
+                let k = cursor.k;
+                let inst = &mut cursor.instance;
+                let started = Instant::now();
+                inst.enter_event_mode()
+                    .and_then(|()| inst.set_float64(&inputs, &replay.x[k]))
+                    .and_then(|()| inst.get_float64(&u_vr, &mut u))
+                    .and_then(|()| inst.update_discrete_states())
+                    .and_then(|()| inst.enter_step_mode())
+                    .unwrap_or_else(|e| panic!("{e}"));
+                elapsed += started.elapsed();
+                inst.do_step(k as f64 * h, h)
+                    .unwrap_or_else(|e| panic!("{e}"));
+                cursor.k += 1;
+            }
+            black_box(&u);
+            elapsed
+        })
+    });
+
+    // The controller's whole communication step with Event Mode: evaluation, then fmi3DoStep.
+    let mut cursor = Cursor3::new(&subject, "controller", true, end);
+    group.bench_function("event_mode/eval+do_step", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut left = iters;
+            while left > 0 {
+                cursor.wrap();
+                let chunk = left.min(cursor.left() as u64) as usize;
+                let start = cursor.k;
+                let inst = &mut cursor.instance;
+                let started = Instant::now();
+                for k in start..start + chunk {
+                    inst.enter_event_mode()
+                        .and_then(|()| inst.set_float64(&inputs, &replay.x[k]))
+                        .and_then(|()| inst.get_float64(&u_vr, &mut u))
+                        .and_then(|()| inst.update_discrete_states())
+                        .and_then(|()| inst.enter_step_mode())
+                        .and_then(|()| inst.do_step(k as f64 * h, h))
+                        .unwrap_or_else(|e| panic!("{e}"));
+                }
+                elapsed += started.elapsed();
+                black_box(&u);
+                cursor.k += chunk;
+                left -= chunk as u64;
+            }
+            elapsed
+        })
+    });
+
+    // Step Mode only (a Jacobi master): set the inputs, step, read the output of t_k+1.
+    let mut cursor = Cursor3::new(&subject, "controller", false, end);
+    group.bench_function("step_mode/set+do_step+get", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut left = iters;
+            while left > 0 {
+                cursor.wrap();
+                let chunk = left.min(cursor.left() as u64) as usize;
+                let start = cursor.k;
+                let inst = &mut cursor.instance;
+                let started = Instant::now();
+                for k in start..start + chunk {
+                    inst.set_float64(&inputs, &replay.x[k])
+                        .and_then(|()| inst.do_step(k as f64 * h, h))
+                        .and_then(|()| inst.get_float64(&u_vr, &mut u))
+                        .unwrap_or_else(|e| panic!("{e}"));
+                }
+                elapsed += started.elapsed();
+                black_box(&u);
+                cursor.k += chunk;
+                left -= chunk as u64;
+            }
+            elapsed
+        })
+    });
+    group.finish();
+}
+
+fn plant_fmi3_benches(c: &mut Criterion, replay: &Replay) {
+    let Some(subject) = fmi3_fmu("fmu_plant") else {
+        return;
+    };
+    let u_vr = fmi3_vrs(&subject, &["U"]);
+    let h = replay.h;
+    let end = replay.steps();
+    let mut group = c.benchmark_group("plant_fmi3");
+
+    let mut cursor = Cursor3::new(&subject, "plant", false, end);
+    group.bench_function("set_float64_U", |b| {
+        b.iter(|| {
+            cursor
+                .instance
+                .set_float64(&u_vr, black_box(&replay.u[0]))
+                .unwrap_or_else(|e| panic!("{e}"))
+        })
+    });
+
+    // U replayed step by step: the states are the closed loop's.
+    let mut cursor = Cursor3::new(&subject, "plant", false, end);
+    group.bench_function("do_step/h=1e-4", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut left = iters;
+            while left > 0 {
+                cursor.wrap();
+                let chunk = left.min(cursor.left() as u64) as usize;
+                let start = cursor.k;
+                let inst = &mut cursor.instance;
+                let started = Instant::now();
+                for k in start..start + chunk {
+                    inst.set_float64(&u_vr, &replay.u[k])
+                        .and_then(|()| inst.do_step(k as f64 * h, h))
+                        .unwrap_or_else(|e| panic!("{e}"));
+                }
+                elapsed += started.elapsed();
+                cursor.k += chunk;
+                left -= chunk as u64;
+            }
+            elapsed
+        })
+    });
+    group.finish();
+}
+
 fn state_of(x: &[f64; 9]) -> PlantState {
     PlantState {
         q: Vector3::new(x[0], x[1], x[2]),
@@ -352,6 +584,8 @@ fn benches(c: &mut Criterion) {
     let replay = replay();
     controller_benches(c, &replay);
     plant_benches(c, &replay);
+    controller_fmi3_benches(c, &replay);
+    plant_fmi3_benches(c, &replay);
     pure_benches(c, &replay);
 }
 
