@@ -37,10 +37,12 @@ use crate::python::E2e;
 use crate::rows::Bench;
 
 /// The rows of this project itself: the run fails when one of them did not run.
-const OWN_ROWS: [&str; 6] = [
+const OWN_ROWS: [&str; 8] = [
     "a-sampled",
     "a-continuous",
     "b-thin",
+    "b-thin-fmi3-event",
+    "b-thin-fmi3-step",
     "b-fmi",
     "c-driver",
     "f-numba",

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use fmi::fmi2::instance::Common;
 use fmi2_conformance::thin::Fmu;
+use fmu_benches::thin_fmi3::{fmi3_subject, Exchange, ThinLoopFmi3};
 use fmu_benches::{median, packaged_fmu, timed, ThinLoop};
 use system_tests::closed_loop::{
     continuous_settings, run_continuous, run_sampled, ClosedLoopSetup, Sample,
@@ -148,6 +149,42 @@ impl Bench {
         )
     }
 
+    /// The thin master over the FMI 3.0 FMUs (`target/fmu/fmi3`), with the exchange given.
+    fn thin_fmi3_row(
+        &self,
+        key: &'static str,
+        label: &'static str,
+        exchange: Exchange,
+    ) -> Row<'static> {
+        let row = Row::new(key, label, self.steps);
+        let subjects = fmi3_subject("fmu_plant", None)
+            .and_then(|plant| Ok((plant, fmi3_subject("fmu_controller", None)?)));
+        let (plant, controller) = match subjects {
+            Ok(subjects) => subjects,
+            Err(e) => return row.failed(e),
+        };
+        let (steps, h, stop) = (self.steps, self.h, self.options.stop_time);
+        let scenario = self.scenario.clone();
+        let note = match exchange {
+            Exchange::EventMode => {
+                "fmi3_conformance::Api fn pointers; GetFloat64 3 (9), EnterEventMode, SetFloat64 3 (9), GetFloat64 U, UpdateDiscreteStates, EnterStepMode, SetFloat64 U, 2 DoStep"
+            }
+            Exchange::StepMode => {
+                "the same without Event Mode: 2 DoStep, then GetFloat64 U, GetFloat64 3 (9), SetFloat64 U, SetFloat64 3 (9); U one step late"
+            }
+        };
+        row.ready(
+            note,
+            Box::new(move || {
+                let mut thin_loop =
+                    ThinLoopFmi3::new(&plant, &controller, &scenario, stop, exchange)?;
+                let (result, wall) = timed(|| thin_loop.run(steps, h));
+                result?;
+                Ok((wall, Some(thin_loop.q())))
+            }),
+        )
+    }
+
     /// The compiled master of `system_tests::master` (the `fmi` crate's importer), as it is or
     /// with logging switched off after instantiation (`quiet`: with loggingOn = true the FMUs
     /// would log every call through the crate's logger).
@@ -250,6 +287,20 @@ impl Bench {
                 packaged_fmu("fmu_plant"),
                 packaged_fmu("fmu_controller"),
                 "fmi2_conformance::Api fn pointers; GetReal 9, SetReal 9, GetReal 3, SetReal 3, 2 DoStep",
+            ));
+        }
+        if wanted("b-thin-fmi3-event") {
+            rows.push(self.thin_fmi3_row(
+                "b-thin-fmi3-event",
+                "(b) compiled master (Rust, thin importer), our FMI 3.0 FMUs, Event Mode",
+                Exchange::EventMode,
+            ));
+        }
+        if wanted("b-thin-fmi3-step") {
+            rows.push(self.thin_fmi3_row(
+                "b-thin-fmi3-step",
+                "(b) compiled master (Rust, thin importer), our FMI 3.0 FMUs, Step Mode (Jacobi)",
+                Exchange::StepMode,
             ));
         }
         if wanted("b-fmi") {
