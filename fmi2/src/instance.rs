@@ -302,7 +302,7 @@ impl<M: FmuModel> Instance<M> {
         for (&vr, &value) in vrs.iter().zip(values) {
             let (variable, scalar) = self.lookup(K::BASE, vr)?;
             self.core
-                .check_set::<K>(variable, scalar.element, &scalar.name, value)?;
+                .check_set::<K>(variable, scalar.element, value, || scalar.name.clone())?;
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             let (variable, scalar) = self.lookup(K::BASE, vr)?;

@@ -469,8 +469,9 @@ impl<M: FmuModel> Instance<M> {
                 Target::Variable(variable) => {
                     for element in 0..variable.elements() {
                         if let Some(&value) = given.next() {
-                            let name = variable.element_name(element);
-                            self.core.check_set::<K>(variable, element, &name, value)?;
+                            self.core.check_set::<K>(variable, element, value, || {
+                                variable.element_name(element)
+                            })?;
                         }
                     }
                 }
@@ -507,6 +508,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi3GetFMUState.
     pub(crate) fn get_fmu_state(&mut self, existing: *mut c_void) -> Result<*mut c_void, Fault> {
+        // The state holds the outputs of the instance as it is (as a refusal keeps them); a
+        // failed computation keeps the last good ones, as Terminated would.
+        let _ = self.core.refresh_outputs();
         let handle = self.fmu_states.store(existing, self.core.clone())?;
         self.event(|| {
             format!(

@@ -50,6 +50,12 @@ pub trait ValueKind {
         value: Self::C,
     ) -> Result<(), String>;
 
+    /// Whether `value` satisfies the rule of element `element` (words are made only on failure,
+    /// so this allocates nothing).
+    fn admits<M>(variable: &Variable<M>, element: usize, value: Self::C) -> bool {
+        Self::check(variable, element, "", value).is_ok()
+    }
+
     fn write<M>(value: &Value<M>, model: &mut M, element: usize, c: Self::C);
 }
 
@@ -175,37 +181,45 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
         K::read(&variable.value, &self.model, element)
     }
 
-    /// May `variable` (named `name` in messages) be set to `value` now? Its causality and
-    /// variability in this state, then its rule.
+    /// May `variable` be set to `value` now? Its causality and variability in this state, then
+    /// its rule. `name` names the element in a refusal; it is called only then, so an accepted
+    /// value costs no allocation.
     pub fn check_set<K: ValueKind>(
         &self,
         variable: &Variable<M>,
         element: usize,
-        name: &str,
         value: K::C,
+        name: impl Fn() -> String,
     ) -> Result<(), Fault> {
         match variable.causality {
             Causality::Output(_) => {
                 return refused(format!(
-                    "{name} is an output: outputs are computed by the FMU and cannot be set"
+                    "{} is an output: outputs are computed by the FMU and cannot be set",
+                    name()
                 ))
             }
-            _ if !variable.value.has_setter() => return refused(format!("{name} cannot be set")),
+            _ if !variable.value.has_setter() => {
+                return refused(format!("{} cannot be set", name()))
+            }
             Causality::Input => {}
             Causality::Parameter => {
                 if !self.state.accepts_fixed_parameters()
                     && variable.variability != Variability::Tunable
                 {
                     return refused(format!(
-                        "{name} is a fixed parameter: it can be set only before {}, not in \
-                         state {}",
+                        "{} is a fixed parameter: it can be set only before {}, not in state {}",
+                        name(),
                         S::EXIT_INITIALIZATION,
                         self.state
                     ));
                 }
             }
         }
-        K::check(variable, element, name, value)
+        if K::admits(variable, element, value) {
+            return Ok(());
+        }
+        let name = name();
+        K::check(variable, element, &name, value)
             .or_else(|rule| refused(format!("{name} = {value} refused: {rule}")))
     }
 
