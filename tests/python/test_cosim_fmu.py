@@ -1,4 +1,4 @@
-"""The closed loop (issue 4): case 1 against the golden co-simulation and the golden continuous
+"""The closed loop: case 1 against the golden co-simulation and the golden continuous
 run with tests/golden/README.md's tolerances, case 2's claims, h = 1e-3 stopping with the
 controller's constraint message, and the Jacobi ordering.
 

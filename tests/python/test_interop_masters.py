@@ -16,7 +16,7 @@ the same inputs; what differs is only how a master forms the time arguments of f
 * Ecos accumulates t += h (t_k off by up to ~1e-11 s at 10 s).
 
 A perturbation of an ulp per step, through the reference x_d(t) and the held U over h, stays at
-~1e-12 in q over 10^5 steps (measured: 6.4e-13 libcosim, 4.1e-12 Ecos). We allow ATOL (1e-9 in
+~1e-12 in q over 10^5 steps (docs/masters.md gives what each master reached). We allow ATOL (1e-9 in
 q, scaled for the other signals by their size and the controller gain: qd, I 1e-7, U 1e-6): a
 thousand times the expected round-off, and 10^5 times below the difference a change of scheme
 makes (4.9e-2 / 5.9e-4 in q), so a master that ordered differently could not pass.

@@ -1,4 +1,4 @@
-"""Misuse battery against the raw C API of the packaged FMUs (issue 5, Robustness item 5).
+"""Misuse battery against the raw C API of the packaged FMUs.
 
 A careless master's view: the shared library is taken out of target/fmu/<id>.fmu and called
 through ctypes (fmi2_raw.py) with wrong states, NULL pointers, unknown value references, NaN and

@@ -1,6 +1,7 @@
 """The numba closed loop of the benchmarks (benches/python/numba_loop.py, BENCHMARKS.md row (f))
 against the Rust monolithic sampled loop: the same hold, integrator and controller, so case 1
-must agree to 1e-6 in q at every recorded point (measured: a few 1e-16).
+must agree to 1e-6 in q at every recorded point (the same operations give round-off only, far
+below it).
 
 The reference is the Rust loop's own CSV::
 

@@ -4,7 +4,7 @@ reference (fmu_plant/model/tests/reference/, DOP853 at rtol 1e-12 of the equatio
 
 The Rust-side test (fmu_plant/model/tests) compares plant_model::step with this reference; here
 the packaged binary must reproduce it too, with the same tolerance: |dx| <= 1e-6 (1 + |x|) for
-each of q, qd, I over 0.2 s, at h = 1e-4 and h = 1e-3 (issue 2).
+each of q, qd, I over 0.2 s, at h = 1e-4 and h = 1e-3.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-/* The fmi2CallbackLogger of the conformance suite (fmi2::conformance::LogRecorder).
+/* The fmi2CallbackLogger of the conformance suite (fmi2_conformance::LogRecorder).
  *
  * An FMI 2.0 logger is variadic, and stable Rust cannot define a variadic function, hence
  * this file. It hands every call to a Rust sink, with the message as the FMU passed it and

@@ -2,20 +2,21 @@
 //! reference of `tests/reference/` (the equations of docs/model.md transcribed separately in Python,
 //! DOP853 rtol 1e-12 atol 1e-14, integrated segment by segment; provenance in the script).
 //!
-//! Requirement (issue 2): |Δx| ≤ 1e-6 (1 + |x|) for each of q, q̇, I over 0.2 s at h = 1e-4 and
-//! 1e-3. The reference itself is good to ~2e-11 (DOP853 at rtol 1e-10 and Radau at 1e-11 agree
-//! with it to 1.2e-9 and 1.7e-11), far below both the requirement and the regression bound below.
+//! The accuracy asked of the plant: |Δx| ≤ 1e-6 (1 + |x|) for each of q, q̇, I over 0.2 s at
+//! h = 1e-4 and 1e-3. The reference is integrated orders of magnitude tighter than both that and
+//! the regression bound below (other integrators at other tolerances agree with it far below
+//! them), so a difference is the plant's.
 
 mod common;
 
 use common::{input_schedule, max_scaled_errors, reference_trajectory, simulate_schedule};
 use plant_model::PlantParams;
 
-/// Requirement of issue 2.
+/// The accuracy asked of the plant.
 const REQUIRED: f64 = 1e-6;
-/// Regression bound for the default settings: measured ≤ 1e-10 at every h (README), so 1e-8
-/// leaves two orders for other machines' libm and compilers while catching a real loss of
-/// accuracy (a wrong coefficient, a tolerance relaxed by orders of magnitude).
+/// Regression bound for the default settings (rtol = atol = 1e-10): two orders above the
+/// integrator's tolerance, room for other machines' libm and compilers, while a real loss of
+/// accuracy (a wrong coefficient, a tolerance relaxed by orders of magnitude) exceeds it.
 const REGRESSION: f64 = 1e-8;
 
 fn check(scenario: &str, h: f64) -> [f64; 3] {

@@ -1,4 +1,4 @@
-//! Port power balances over a simulated interval (issue 2), with the inputs held per 10 ms
+//! Port power balances over a simulated interval, with the inputs held per 10 ms
 //! segment like an FMI master does:
 //!
 //! - mechanical: Δ(T + P) = ∫ q̇ᵀ (K_N I − d_r − f + f_ext) dt   (from eq. (1) and Property 1:
@@ -107,11 +107,10 @@ fn mechanical_and_electrical_port_balances_close() {
          {scale_electrical:.3e}, rel. mismatch {:.2e}",
         (delta_magnetic - work_electrical).abs() / scale_electrical
     );
-    // Tolerance 1e-9 of ∫|power|. The remaining mismatch is Simpson's quadrature error: it
-    // shrinks 16x per halving of the sample spacing (measured, electrical: 1.6e-7, 1.0e-8,
-    // 6.3e-10, 3.9e-11 at 1e-4, 5e-5, 2.5e-5, 1.25e-5 s; mechanical 2.9e-8 … 7.1e-12), so the
-    // dynamics close both balances to that level. 1e-9 is 25x the measured 3.9e-11, and a
-    // missing term is far outside it (dropping f_ext's power: 9.5e-3; d_a's: 2.1e-1).
+    // Tolerance 1e-9 of ∫|power|. The remaining mismatch is Simpson's quadrature error (it
+    // shrinks 16x per halving of the sample spacing, as a fourth-order rule's does), so the
+    // dynamics close both balances to the quadrature's level, well below 1e-9 at this spacing,
+    // while a missing power term (f_ext's, d_a's) leaves a mismatch orders of magnitude above.
     assert!(
         (delta_mechanical - work_mechanical).abs() <= 1e-9 * scale_mechanical,
         "mechanical balance: ΔE = {delta_mechanical}, ∫ q̇ᵀ(K_N I − d_r − f + f_ext) dt = {work_mechanical}"

@@ -1,4 +1,4 @@
-//! What `step` refuses and how it says so (issue 2, docs/interface.md "Bad input"), and that it is
+//! What `step` refuses and how it says so (docs/interface.md "Bad input"), and that it is
 //! deterministic and pure.
 
 mod common;
