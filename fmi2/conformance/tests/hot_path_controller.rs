@@ -5,11 +5,10 @@
 // `export_fmu!` defines the FMU's `unsafe extern "C"` functions in this binary.
 #![allow(unsafe_code)]
 
-mod case1;
 mod hot_loop;
 
-use case1::{measured, per_joint};
 use controller_fmu::ControllerFmu;
+use hot_loop::{measured, per_joint};
 
 fmi2::export_fmu!(controller_fmu::ControllerFmu);
 
@@ -18,7 +17,7 @@ static ALLOCATOR: test_support::CountingAllocator = test_support::CountingAlloca
 
 #[test]
 fn controller_hot_path_allocates_nothing() {
-    let replay = case1::replay();
+    let replay = case1_replay::replay().expect("case 1 replayed");
     let subject = fmi2_conformance::Subject::from_table(
         fmi2_conformance::linked_api!(),
         fmi2::guid::<ControllerFmu>(),

@@ -5,10 +5,9 @@
 // `export_fmu!` defines the FMU's `unsafe extern "C"` functions in this binary.
 #![allow(unsafe_code)]
 
-mod case1;
 mod hot_loop;
 
-use case1::{measured, per_joint};
+use hot_loop::{measured, per_joint};
 use plant_fmu::PlantFmu;
 
 fmi2::export_fmu!(plant_fmu::PlantFmu);
@@ -18,7 +17,7 @@ static ALLOCATOR: test_support::CountingAllocator = test_support::CountingAlloca
 
 #[test]
 fn plant_hot_path_allocates_nothing() {
-    let replay = case1::replay();
+    let replay = case1_replay::replay().expect("case 1 replayed");
     let subject = fmi2_conformance::Subject::from_table(
         fmi2_conformance::linked_api!(),
         fmi2::guid::<PlantFmu>(),

@@ -12,6 +12,17 @@ use fmi2::{FmuModel, State};
 use fmi2_conformance::{Api, Session, Subject};
 use test_support::{allocations_during, allocations_on_this_thread};
 
+/// `name[1]`, `name[2]`, `name[3]`: the FMI 2.0 scalars of a per-joint variable.
+pub fn per_joint(base: &str) -> Vec<String> {
+    (1..=3).map(|i| format!("{base}[{i}]")).collect()
+}
+
+/// The plant outputs the controller measures, in the order of the controller's inputs and of
+/// `case1_replay::Replay::x`: q, q̇, I per joint.
+pub fn measured() -> Vec<String> {
+    ["q", "qd", "I"].iter().flat_map(|b| per_joint(b)).collect()
+}
+
 /// Value references by name, from the model's own table.
 pub fn vrs(subject: &Subject, names: &[String]) -> Vec<u32> {
     names
