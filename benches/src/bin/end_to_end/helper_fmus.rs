@@ -1,6 +1,6 @@
-//! The FMUs that `e2e.py` builds for the comparison rows: the C mock FMUs (`cosim/mockfmu.py`:
-//! "trivial" ones that do nothing, the floor, and "model" ones on `cosim/mock_model.c`, the
-//! hand-written C reference) and the pythonfmu controller.
+//! The FMUs that `e2e.py` builds for the comparison rows: the C mock FMUs of
+//! `tests/python/mocks/` ("trivial" ones that do nothing, the floor, and "model" ones, the
+//! hand-written C reference of `models/c_model_*.c`) and the pythonfmu controller.
 
 use std::path::{Path, PathBuf};
 
