@@ -10,3 +10,4 @@ pub mod master;
 pub mod packaged;
 pub mod packaged_fmi3;
 pub mod scenario;
+pub mod unload;
