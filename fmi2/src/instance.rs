@@ -9,6 +9,8 @@
 use std::ffi::{c_void, CString};
 
 use fmu_runtime::engine::{Core as EngineCore, Mode, ValueKind};
+
+use crate::values::Real;
 use fmu_runtime::fmu_state;
 use fmu_runtime::log::Category;
 use fmu_runtime::FmuStates;
@@ -292,6 +294,55 @@ impl<M: FmuModel> Instance<M> {
             let (variable, scalar) = self.lookup(K::BASE, vr)?;
             if let Some(read) = self.core.read::<K>(variable, scalar.element) {
                 *value = read;
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2GetReal through the table's Real slots (one record per value reference); an unknown
+    /// value reference goes to [`Instance::get_values`], which words the refusal. The same reads
+    /// as `get_values::<Real>`.
+    pub(crate) fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Outcome {
+        let slots = M::table().fmi2_reals();
+        let mut reads_output = false;
+        for &vr in vrs {
+            match slots.get(vr as usize) {
+                Some(slot) => reads_output |= slot.causality.is_output(),
+                None => return self.get_values::<Real>(vrs, values),
+            }
+        }
+        if reads_output {
+            self.core.refresh_outputs()?;
+        }
+        for (&vr, value) in vrs.iter().zip(values.iter_mut()) {
+            if let Some(slot) = slots.get(vr as usize) {
+                *value = (slot.get)(&self.core.model, slot.element);
+            }
+        }
+        Ok(Status::Ok)
+    }
+
+    /// fmi2SetReal through the table's Real slots: every value accepted first (the slot's
+    /// settable rule and element rule, as [`EngineCore::check_set`] decides), then written. A
+    /// call with anything refused goes to [`Instance::set_values`], which refuses it with its
+    /// words and sets nothing.
+    pub(crate) fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
+        let slots = M::table().fmi2_reals();
+        let fixed_parameters_accepted = self.core.state.accepts_fixed_parameters();
+        let accepted = vrs.iter().zip(values).all(|(&vr, &value)| {
+            slots
+                .get(vr as usize)
+                .is_some_and(|slot| slot.accepts(value, fixed_parameters_accepted))
+        });
+        if !accepted {
+            return self.set_values::<Real>(vrs, values);
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if let Some(slot) = slots.get(vr as usize) {
+                if let Some(set) = slot.set {
+                    self.core
+                        .write_with(set, slot.element, value, slot.causality);
+                }
             }
         }
         Ok(Status::Ok)

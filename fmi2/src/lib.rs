@@ -5,6 +5,8 @@ pub mod ffi;
 pub mod guid;
 mod instance;
 pub mod logger;
+#[cfg(test)]
+mod real_slots_agree;
 pub mod state;
 pub mod status;
 mod values;

@@ -7,7 +7,7 @@
 
 use std::sync::OnceLock;
 
-use crate::fmi2::Fmi2View;
+use crate::fmi2::{real_slots, Fmi2View, RealSlot};
 use crate::fmi3::Fmi3View;
 use crate::variable::Variable;
 
@@ -92,6 +92,7 @@ pub struct VariableTable<M: 'static> {
     pub default_instance: fn() -> M,
     variables: &'static [Variable<M>],
     fmi2: OnceLock<Fmi2View>,
+    fmi2_reals: OnceLock<Vec<RealSlot<M>>>,
     fmi3: OnceLock<Fmi3View>,
 }
 
@@ -106,6 +107,7 @@ impl<M> VariableTable<M> {
             default_instance,
             variables,
             fmi2: OnceLock::new(),
+            fmi2_reals: OnceLock::new(),
             fmi3: OnceLock::new(),
         }
     }
@@ -126,6 +128,13 @@ impl<M> VariableTable<M> {
     /// The FMI 2.0 view: one scalar per element, value references per base type.
     pub fn fmi2(&self) -> &Fmi2View {
         self.fmi2.get_or_init(|| Fmi2View::of(self.variables))
+    }
+
+    /// The FMI 2.0 Real scalars indexed by value reference, as fmi2SetReal and fmi2GetReal use
+    /// them (one record per value).
+    pub fn fmi2_reals(&self) -> &[RealSlot<M>] {
+        self.fmi2_reals
+            .get_or_init(|| real_slots(self.fmi2(), self.variables))
     }
 
     /// The FMI 3.0 view: one value reference per variable, `time` first.

@@ -6,7 +6,8 @@
 use std::fmt::{Debug, Display};
 
 use model_description::{
-    first_violation, BaseType, Causality, FmuModel, ModelError, Phase, Value, Variability, Variable,
+    first_violation, BaseType, Causality, FmuModel, ModelError, Phase, Setter, Value, Variability,
+    Variable,
 };
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -221,6 +222,21 @@ impl<M: FmuModel, S: Mode> Core<M, S> {
         let name = name();
         K::check(variable, element, &name, value)
             .or_else(|rule| refused(format!("{name} = {value} refused: {rule}")))
+    }
+
+    /// Writes `value` through `set` (a setter of the table, for a value accepted by the same
+    /// rules as [`Core::check_set`]'s), with the bookkeeping of [`Core::write`].
+    #[inline]
+    pub fn write_with(
+        &mut self,
+        set: Setter<M, f64>,
+        element: usize,
+        value: f64,
+        causality: Causality,
+    ) {
+        set(&mut self.model, element, value);
+        self.dirty = true;
+        self.set_since_step = self.set_since_step.and(causality);
     }
 
     /// Writes element `element` of `variable` (checked with [`Core::check_set`] before).

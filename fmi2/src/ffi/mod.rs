@@ -35,7 +35,7 @@ use crate::instance::{refused, Instance, Outcome};
 use crate::logger::{log_without_instance, Category, Logger};
 use crate::state::Function;
 use crate::status::Status;
-use crate::values::{Boolean, Integer, Real};
+use crate::values::{Boolean, Integer};
 use fmu_runtime::ValueKind;
 
 // ---- helpers -------------------------------------------------------------------------------
@@ -346,8 +346,16 @@ pub unsafe fn get_real<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
+    let body = |instance: &mut Instance<M>| {
+        // SAFETY: the arrays hold `nvr` elements (caller's contract).
+        let (vrs, values) = unsafe {
+            let vrs = input(vr, nvr, "vr")?;
+            (vrs, output(value, nvr, "value", vrs)?)
+        };
+        instance.get_reals(vrs, values)
+    };
     // SAFETY: forwarded from the caller.
-    unsafe { get_values::<M, Real>(c, Function::GetReal, vr, nvr, value) }
+    unsafe { guard::<M>(c, Function::GetReal, body) }
 }
 
 /// fmi2GetInteger.
@@ -411,8 +419,13 @@ pub unsafe fn set_real<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
+    let body = |instance: &mut Instance<M>| {
+        // SAFETY: the arrays hold `nvr` elements (caller's contract).
+        let (vrs, values) = unsafe { (input(vr, nvr, "vr")?, input(value, nvr, "value")?) };
+        instance.set_reals(vrs, values)
+    };
     // SAFETY: forwarded from the caller.
-    unsafe { set_values::<M, Real>(c, Function::SetReal, vr, nvr, value) }
+    unsafe { guard::<M>(c, Function::SetReal, body) }
 }
 
 /// fmi2SetInteger.

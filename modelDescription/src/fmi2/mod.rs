@@ -2,7 +2,10 @@
 //! the description written from it.
 
 mod description;
+mod real_slots;
 mod view;
 
 pub use description::{dependency_indices, model_description_xml, write_description};
+pub(crate) use real_slots::real_slots;
+pub use real_slots::{RealSlot, Settable};
 pub use view::{Fmi2Scalar, Fmi2View};
