@@ -7,6 +7,7 @@ pub mod csv;
 pub mod golden;
 pub mod loop_fmi3;
 pub mod master;
+pub mod memory_checks;
 pub mod packaged;
 pub mod packaged_fmi3;
 pub mod scenario;
